@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+# C is needed too: PCL's VTK config looks for MPI C.
+project(radar4d VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# No -march=native: outputs must not depend on the build machine's vector width.
+
+option(RADAR4D_BUILD_TESTS "Build the test suite" ON)
+option(RADAR4D_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(assimp REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports false -Wrestrict overlaps in std::string concatenation (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)
+endif()
+
+# The repository root is the only include root: #include "sim/radar/radar_model.hpp".
+set(RADAR4D_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(infer)
+add_subdirectory(app)
+add_subdirectory(assets/tools)
+
+if(RADAR4D_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RADAR4D_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,10 @@
+# The radar4d command line: a thin layer over sim/, infer/ and render/.
+add_executable(radar4d
+  main.cpp
+  progress.cpp
+  frame_json.cpp
+  simulate_command.cpp
+)
+target_link_libraries(radar4d PRIVATE radar4d_sim radar4d_infer CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json TBB::tbb)
+# The binary sits at the top of the build tree, where the README and the tests call it.
+set_target_properties(radar4d PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,14 @@
+// The subcommands of radar4d. Each registers its options on the CLI11 app and returns the
+// function that runs it once parsing succeeded.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace radar4d::app {
+
+using Command = std::function<int()>;
+
+Command add_simulate_command(CLI::App& app);
+
+}  // namespace radar4d::app

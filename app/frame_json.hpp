@@ -1,0 +1,12 @@
+// frame.json: the time, ego pose and velocity, and the full sensor calibration of one frame.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "sim/simulator.hpp"
+
+namespace radar4d::app {
+
+nlohmann::ordered_json frame_json(const sim::Simulator& simulator, const sim::SimulatedFrame& frame);
+
+}  // namespace radar4d::app

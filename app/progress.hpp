@@ -1,0 +1,31 @@
+// Progress of long runs: a redrawn bar when stderr is a terminal, plain log lines otherwise
+// (so CI logs and pipes stay readable).
+#pragma once
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+namespace radar4d::app {
+
+class Progress {
+ public:
+  Progress(std::string what, size_t total, std::string unit);
+  ~Progress();
+  void advance(size_t done);  // `done` items finished so far
+  void finish();
+
+ private:
+  void draw(size_t done, bool final);
+
+  std::string what_;
+  size_t total_;
+  std::string unit_;
+  bool terminal_;
+  bool finished_ = false;
+  size_t last_logged_decile_ = 0;
+  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point last_draw_;
+};
+
+}  // namespace radar4d::app

@@ -1,0 +1,8 @@
+# Recorded and simulated radar data on disk (PCD today; heatmaps, Dataset4d and TMVA4D later).
+# Must not depend on sim/: recorded data uses it without a simulator.
+add_library(radar4d_infer
+  io/radar_pcd.cpp
+)
+target_include_directories(radar4d_infer SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(radar4d_infer PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(radar4d_infer PUBLIC radar4d_core PRIVATE ${PCL_LIBRARIES})

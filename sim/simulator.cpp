@@ -1,0 +1,141 @@
+#include "sim/simulator.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+
+#include "core/random.hpp"
+#include "core/rotation.hpp"
+#include "sim/radar/ray_grid.hpp"
+
+namespace radar4d::sim {
+namespace {
+
+constexpr size_t kEchoBlock = 1024;
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+Eigen::Isometry3d isometry_of(const Transform& t) {
+  Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
+  m.translate(t.position_m);
+  m.rotate(rotation_from_rpy(t.rpy_deg.unaryExpr([](double d) { return deg_to_rad(d); })));
+  return m;
+}
+
+CameraCalibration camera_of(const CameraSpec& spec) {
+  CameraCalibration c;
+  c.intrinsics = PinholeIntrinsics::from_hfov(spec.width_px, spec.height_px, deg_to_rad(spec.hfov_deg));
+  c.body_from_mount = isometry_of(spec.mount);
+  return c;
+}
+
+}  // namespace
+
+SensorCalibration calibration_of(const SensorRig& rig) {
+  SensorCalibration c;
+  c.body_from_radar = isometry_of(rig.radar.mount);
+  c.thermal = camera_of(rig.thermal);
+  c.camera = camera_of(rig.camera);
+  return c;
+}
+
+Simulator::Simulator(const Scene& scene, const SimulatorOptions& options)
+    : scene_(scene),
+      seed_(options.seed.value_or(scene.seed)),
+      world_(scene, options.caster),
+      model_(scene.sensors.radar.params),
+      calibration_(calibration_of(scene.sensors)) {}
+
+EgoState Simulator::ego_state(double t_s) const {
+  const PoseSample pose = scene_.ego.at(t_s);
+  EgoState ego;
+  ego.time_s = t_s;
+  ego.world_from_body = Eigen::Isometry3d::Identity();
+  ego.world_from_body.translate(pose.position_m);
+  ego.world_from_body.rotate(rotation_from_rpy(pose.rpy_rad));
+  ego.velocity_mps = pose.velocity_mps;
+  ego.angular_velocity_radps = angular_velocity_from_rpy_rates(pose.rpy_rad, pose.rpy_rate_radps);
+  return ego;
+}
+
+SimulatedFrame Simulator::simulate(int frame) {
+  using clock = std::chrono::steady_clock;
+  SimulatedFrame out;
+  const double t_s = scene_.frame_time_s(frame);
+  const RadarParams& params = model_.params();
+  out.radar.frame_index = frame;
+  out.radar.time_s = t_s;
+  out.ego = ego_state(t_s);
+  out.world_from_radar = out.ego.world_from_body * calibration_.body_from_radar;
+  out.radar_velocity_mps = out.ego.velocity_of(calibration_.body_from_radar.translation());
+
+  auto start = clock::now();
+  world_.pose(t_s);
+  out.timings.pose_s = seconds_since(start);
+
+  start = clock::now();
+  const Eigen::Isometry3d radar_from_world = out.world_from_radar.inverse();
+  std::vector<AngularBox> boxes;
+  for (size_t i = 0; i < world_.person_count(); ++i) {
+    const WorldBox& box = world_.person_box(i);
+    std::array<Eigen::Vector3d, 8> corners;
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d corner((c & 1) ? box.max_m.x() : box.min_m.x(), (c & 2) ? box.max_m.y() : box.min_m.y(),
+                                   (c & 4) ? box.max_m.z() : box.min_m.z());
+      corners[static_cast<size_t>(c)] = radar_from_world * corner;
+    }
+    if (auto angular = angular_box_of(corners, params)) boxes.push_back(*angular);
+  }
+  const CounterRng jitter(seed_, static_cast<std::uint64_t>(frame), RandomStream::kRayJitter);
+  const std::vector<RadarRay> radar_rays = generate_radar_rays(params, jitter, boxes);
+  const Eigen::Matrix3f world_from_radar_rotation = out.world_from_radar.linear().cast<float>();
+  const Eigen::Vector3f origin = out.world_from_radar.translation().cast<float>();
+  rays_.resize(radar_rays.size());
+  for (size_t i = 0; i < radar_rays.size(); ++i) {
+    // t starts at 0 so surfaces nearer than range_min still occlude; their echoes are dropped.
+    rays_[i] = Ray{origin, world_from_radar_rotation * radar_rays[i].direction, 1e-3f,
+                   static_cast<float>(params.range_max_m)};
+  }
+  hits_.resize(rays_.size());
+  out.timings.rays_s = seconds_since(start);
+
+  start = clock::now();
+  world_.caster().intersect(rays_, hits_);
+  out.timings.cast_s = seconds_since(start);
+
+  start = clock::now();
+  std::vector<std::optional<Echo>> echoes(rays_.size());
+  const Eigen::Vector3d sensor_velocity = out.radar_velocity_mps;
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, rays_.size(), kEchoBlock),
+      [&](const tbb::blocked_range<size_t>& range) {
+        for (size_t i = range.begin(); i != range.end(); ++i) {
+          const RayHit& hit = hits_[i];
+          if (!hit.hit()) continue;
+          const SurfacePoint surface = world_.surface(hit);
+          const Eigen::Vector3d d = rays_[i].direction.cast<double>();
+          const double cos_incidence = std::abs(static_cast<double>(hit.normal.dot(rays_[i].direction)));
+          const double radial = (surface.velocity_mps - sensor_velocity).dot(d);
+          const RadarRay& ray = radar_rays[i];
+          echoes[i] = model_.echo(ray.direction, ray.azimuth_rad, ray.elevation_rad, ray.solid_angle_sr, hit.t_m,
+                                  cos_incidence, *surface.material, radial, surface.label, surface.instance);
+        }
+      },
+      tbb::simple_partitioner());
+  std::vector<Echo> valid;
+  valid.reserve(echoes.size());
+  for (const auto& e : echoes) {
+    if (e) valid.push_back(*e);
+  }
+  out.radar.points = model_.detect(valid, seed_, static_cast<std::uint64_t>(frame), &out.detection);
+  out.timings.radar_s = seconds_since(start);
+
+  out.rays = rays_.size();
+  out.hits = static_cast<size_t>(std::count_if(hits_.begin(), hits_.end(), [](const RayHit& h) { return h.hit(); }));
+  return out;
+}
+
+}  // namespace radar4d::sim

@@ -1,0 +1,71 @@
+// One radar frame end to end (radar-model.md steps 1–7 and 9): pose the world at the frame
+// time, cast the jittered rays from the radar, turn hits into echoes and echoes into points.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "core/calibration.hpp"
+#include "core/radar_point.hpp"
+#include "sim/geometry/ray_caster.hpp"
+#include "sim/radar/radar_model.hpp"
+#include "sim/scene/scene.hpp"
+#include "sim/world/world.hpp"
+
+namespace radar4d::sim {
+
+struct StageTimings {
+  double pose_s = 0;    // people placed, their BVHs rebuilt
+  double rays_s = 0;    // ray generation
+  double cast_s = 0;    // Embree
+  double radar_s = 0;   // echoes, cells, detection
+};
+
+struct SimulatedFrame {
+  RadarFrame radar;
+  EgoState ego;
+  Eigen::Isometry3d world_from_radar = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d radar_velocity_mps = Eigen::Vector3d::Zero();  // world frame, includes ω × lever arm
+  DetectionStats detection;
+  size_t rays = 0;
+  size_t hits = 0;
+  StageTimings timings;
+};
+
+struct SimulatorOptions {
+  RayCasterOptions caster;
+  // When set, replaces the scene's seed.
+  std::optional<std::uint64_t> seed;
+};
+
+class Simulator {
+ public:
+  // Loads every mesh; InputError when one cannot be read.
+  Simulator(const Scene& scene, const SimulatorOptions& options = {});
+
+  // Deterministic in (scene, seed, frame); frames may be simulated in any order.
+  SimulatedFrame simulate(int frame);
+
+  EgoState ego_state(double t_s) const;
+  const SensorCalibration& calibration() const { return calibration_; }
+  const Scene& scene() const { return scene_; }
+  std::uint64_t seed() const { return seed_; }
+  const World& world() const { return world_; }
+  // The world-frame rays of the last simulate() call (for benchmarks that replay them).
+  const std::vector<Ray>& last_rays() const { return rays_; }
+
+ private:
+  const Scene& scene_;
+  std::uint64_t seed_;
+  World world_;
+  RadarModel model_;
+  SensorCalibration calibration_;
+  std::vector<Ray> rays_;
+  std::vector<RayHit> hits_;
+};
+
+// The calibration the scene's rig defines (mounts in the body frame, pinhole intrinsics).
+SensorCalibration calibration_of(const SensorRig& rig);
+
+}  // namespace radar4d::sim
