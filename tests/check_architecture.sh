@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Module boundaries that the design fixes: infer/ never includes sim/; Embree, assimp and
+# OSMesa each live behind one file of the product; headers compile on their own.
+set -u
+root="$1"
+cd "$root" || exit 2
+status=0
+fail() { echo "architecture: $*"; status=1; }
+
+hits=$(grep -rln '#include "sim/' infer 2>/dev/null)
+[ -z "$hits" ] || fail "infer/ includes sim/: $hits"
+
+only() {  # only <pattern> <allowed file>
+  local found
+  found=$(grep -rlE "$1" core sim infer render app 2>/dev/null | grep -v -x "$2")
+  [ -z "$found" ] || fail "'$1' outside $2: $found"
+}
+only '#include <embree3/' sim/geometry/ray_caster.cpp
+only '#include <assimp/' sim/geometry/mesh_loader.cpp
+only '#include <GL/osmesa.h>' render/gl/osmesa_context.cpp
+
+# Includes are rooted at the repository: no relative includes.
+rel=$(grep -rnE '#include "\.\./' core sim infer render app 2>/dev/null)
+[ -z "$rel" ] || fail "relative includes: $rel"
+exit $status
