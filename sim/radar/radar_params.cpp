@@ -43,33 +43,35 @@ const std::vector<RadarParamField>& radar_param_fields() {
   return fields;
 }
 
-std::optional<std::string> RadarParams::validate() const {
-  if (!(carrier_hz > 0)) return "carrier_hz must be positive";
-  if (!(range_min_m > 0)) return "range_min_m must be positive";
-  if (!(range_max_m > range_min_m)) return "range_max_m must exceed range_min_m";
+std::optional<RadarParamProblem> RadarParams::validate() const {
+  if (!(carrier_hz > 0)) return RadarParamProblem{"carrier_hz", "must be positive"};
+  if (!(range_min_m > 0)) return RadarParamProblem{"range_min_m", "must be positive"};
+  if (!(range_max_m > range_min_m)) return RadarParamProblem{"range_max_m", "must exceed range_min_m"};
   if (!(range_bin_m > 0) || range_bin_m > range_max_m - range_min_m)
-    return "range_bin_m must be positive and no larger than the range span";
-  if (!(fov_az_deg > 0 && fov_az_deg < 180)) return "fov_az_deg must lie in (0, 180)";
-  if (!(fov_el_deg > 0 && fov_el_deg < 180)) return "fov_el_deg must lie in (0, 180)";
-  if (!(az_bin_deg > 0 && az_bin_deg <= fov_az_deg)) return "az_bin_deg must lie in (0, fov_az_deg]";
-  if (!(el_bin_deg > 0 && el_bin_deg <= fov_el_deg)) return "el_bin_deg must lie in (0, fov_el_deg]";
-  if (!(az_resolution_deg > 0)) return "az_resolution_deg must be positive";
-  if (!(el_resolution_deg > 0)) return "el_resolution_deg must be positive";
-  if (!(doppler_bin_mps > 0)) return "doppler_bin_mps must be positive";
-  if (!(doppler_max_mps >= doppler_bin_mps)) return "doppler_max_mps must be at least doppler_bin_mps";
-  if (doppler_cells() > 100000) return "doppler_max_mps / doppler_bin_mps gives more than 50000 Doppler bins";
-  if (max_points < 1) return "max_points must be at least 1";
-  if (!(threshold_db > 0)) return "threshold_db must be positive";
+    return RadarParamProblem{"range_bin_m", "must be positive and no larger than the range span"};
+  if ((range_max_m - range_min_m) / range_bin_m > 1e6) return RadarParamProblem{"range_bin_m", "gives more than 1e6 range cells"};
+  if (range_max_m > 10000) return RadarParamProblem{"range_max_m", "must not exceed 10000 m"};
+  if (!(fov_az_deg > 0 && fov_az_deg < 180)) return RadarParamProblem{"fov_az_deg", "must lie in (0, 180)"};
+  if (!(fov_el_deg > 0 && fov_el_deg < 180)) return RadarParamProblem{"fov_el_deg", "must lie in (0, 180)"};
+  if (!(az_bin_deg > 0 && az_bin_deg <= fov_az_deg)) return RadarParamProblem{"az_bin_deg", "must lie in (0, fov_az_deg]"};
+  if (!(el_bin_deg > 0 && el_bin_deg <= fov_el_deg)) return RadarParamProblem{"el_bin_deg", "must lie in (0, fov_el_deg]"};
+  if (!(az_resolution_deg > 0)) return RadarParamProblem{"az_resolution_deg", "must be positive"};
+  if (!(el_resolution_deg > 0)) return RadarParamProblem{"el_resolution_deg", "must be positive"};
+  if (!(doppler_bin_mps > 0)) return RadarParamProblem{"doppler_bin_mps", "must be positive"};
+  if (!(doppler_max_mps >= doppler_bin_mps)) return RadarParamProblem{"doppler_max_mps", "must be at least doppler_bin_mps"};
+  if (doppler_cells() > 100000) return RadarParamProblem{"doppler_bin_mps", "gives more than 100000 Doppler bins over ±doppler_max_mps"};
+  if (max_points < 1) return RadarParamProblem{"max_points", "must be at least 1"};
+  if (!(threshold_db > 0)) return RadarParamProblem{"threshold_db", "must be positive"};
   if (!(ray_step_deg >= 0.01 && ray_step_deg <= az_bin_deg && ray_step_deg <= el_bin_deg))
-    return "ray_step_deg must lie in [0.01, min(az_bin_deg, el_bin_deg)]";
+    return RadarParamProblem{"ray_step_deg", "must lie in [0.01, min(az_bin_deg, el_bin_deg)]"};
   if ((fov_az_deg / ray_step_deg) * (fov_el_deg / ray_step_deg) > 4.0e6)
-    return "ray_step_deg gives more than 4 million rays per frame";
-  if (person_rays < 0 || person_rays > 200000) return "person_rays must lie in [0, 200000]";
+    return RadarParamProblem{"ray_step_deg", "gives more than 4 million rays per frame"};
+  if (person_rays < 0 || person_rays > 200000) return RadarParamProblem{"person_rays", "must lie in [0, 200000]"};
   if (range_noise_floor_m < 0 || az_noise_floor_deg < 0 || el_noise_floor_deg < 0 ||
       doppler_noise_floor_mps < 0)
-    return "noise floors must not be negative";
+    return RadarParamProblem{"range_noise_floor_m", "the noise floors must not be negative"};
   if (static_cast<double>(range_cells()) * az_cells() * el_cells() > 4.0e9)
-    return "the range-azimuth-elevation grid has more than 4e9 cells";
+    return RadarParamProblem{"range_bin_m", "the range-azimuth-elevation grid has more than 4e9 cells"};
   return std::nullopt;
 }
 

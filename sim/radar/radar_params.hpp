@@ -48,8 +48,13 @@ struct RadarParams {
   int el_cells() const { return static_cast<int>(std::ceil(fov_el_deg / el_bin_deg - 1e-9)); }
   int doppler_cells() const { return static_cast<int>(std::lround(2.0 * doppler_max_mps / doppler_bin_mps)); }
 
-  // Empty when valid, else what is wrong (named by its scene key).
-  std::optional<std::string> validate() const;
+  // Empty when valid, else the offending scene key and what is wrong with it.
+  std::optional<struct RadarParamProblem> validate() const;
+};
+
+struct RadarParamProblem {
+  std::string key;
+  std::string message;
 };
 
 // The presets by name; std::nullopt for an unknown one.

@@ -63,6 +63,7 @@ struct PersonSpec {
   std::string action = "stand";
   double phase_s = 0.0;
   PathTrajectory path;
+  std::optional<double> heading_deg;  // as written, when the scene fixes the heading
   // For mesh models: applied in the model frame before the heading rotation.
   Transform model_transform;
   int line = 0;

@@ -41,11 +41,7 @@ class SceneParser {
     scene.version = 1;
     scene.name = root.get_string("name", fs::path(file).stem().string());
     check_name(root, scene.name);
-    if (auto seed = root.optional("seed")) {
-      const long long value = yaml_integer(doc_, *seed, "seed");
-      if (value < 0) doc_.fail(*seed, "seed: must not be negative");
-      scene.seed = static_cast<std::uint64_t>(value);
-    }
+    if (auto seed = root.optional("seed")) scene.seed = yaml_unsigned(doc_, *seed, "seed");
     scene.frames = root.get_int("frames", 10);
     if (scene.frames < 1 || scene.frames > kMaxFrames) {
       doc_.fail(*root.optional("frames"), "frames: must lie in [1, " + std::to_string(kMaxFrames) + "]");
@@ -243,7 +239,11 @@ class SceneParser {
           field.member);
     }
     map.finish();
-    if (auto problem = radar.params.validate()) doc_.fail(node, "sensors.radar." + *problem);
+    if (auto problem = radar.params.validate()) {
+      const YAML::Node& radar_map = node;
+      const YAML::Node at = radar_map[problem->key];
+      doc_.fail(at ? at : node, "sensors.radar." + problem->key + ": " + problem->message);
+    }
   }
 
   void parse_camera(const YAML::Node& node, const std::string& path, CameraSpec& camera) {
@@ -306,7 +306,10 @@ class SceneParser {
         person.model_transform.scale = parse_scale(map, path, person.model_transform.scale);
       }
       std::optional<double> heading;
-      if (auto h = map.optional("heading_deg")) heading = deg_to_rad(yaml_double(doc_, *h, path + ".heading_deg"));
+      if (auto h = map.optional("heading_deg")) {
+        person.heading_deg = yaml_double(doc_, *h, path + ".heading_deg");
+        heading = deg_to_rad(*person.heading_deg);
+      }
       const auto position = map.optional("position_m");
       const auto path_node = map.optional("path");
       if (position && path_node) doc_.fail(*path_node, path + ": give either position_m or path, not both");

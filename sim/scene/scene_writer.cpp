@@ -104,7 +104,7 @@ std::string resolved_scene_yaml(const Scene& scene) {
     out << YAML::Key << std::string(field.key) << YAML::Value;
     std::visit(
         [&](auto member) {
-          using Member = std::remove_reference_t<decltype(radar.*member)>;
+          using Member = std::remove_cvref_t<decltype(radar.*member)>;
           if constexpr (std::is_same_v<Member, double>) out << number(radar.*member);
           else out << radar.*member;
         },
@@ -132,9 +132,7 @@ std::string resolved_scene_yaml(const Scene& scene) {
     }
     out << YAML::Key << "action" << YAML::Value << person.action;
     out << YAML::Key << "phase_s" << YAML::Value << number(person.phase_s);
-    if (person.path.fixed_heading_rad()) {
-      out << YAML::Key << "heading_deg" << YAML::Value << number(rad_to_deg(*person.path.fixed_heading_rad()));
-    }
+    if (person.heading_deg) out << YAML::Key << "heading_deg" << YAML::Value << number(*person.heading_deg);
     out << YAML::Key << "path" << YAML::Value << YAML::BeginSeq;
     for (const auto& key : person.path.keys()) {
       out << YAML::Flow << YAML::BeginMap << YAML::Key << "t_s" << YAML::Value << number(key.t_s);

@@ -1,5 +1,6 @@
 #include "sim/scene/yaml_reader.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -12,14 +13,38 @@
 namespace radar4d::sim {
 namespace {
 
+// A scalar as it may be shown in a message: printable ASCII only, at most 60 characters, so
+// a binary file handed over as a scene cannot garble the terminal.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (out.size() >= 60) {
+      out += "...";
+      break;
+    }
+    out += (c >= 0x20 && c < 0x7f) ? c : '?';
+  }
+  return out;
+}
+
 std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Null: return "nothing";
     case YAML::NodeType::Sequence: return "a list";
     case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Scalar: return "'" + printable(node.Scalar()) + "'";
     default: return "an undefined value";
   }
+}
+
+// A quoted scalar ("1") is a string in YAML, even when its text looks like a number.
+bool is_quoted(const YAML::Node& node) { return node.Tag() == "!"; }
+
+// YAML 1.2 spells the special floats .nan, .inf and -.inf (any case of the letters).
+bool is_yaml_special_float(std::string text) {
+  if (!text.empty() && (text[0] == '+' || text[0] == '-')) text.erase(0, 1);
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text == ".nan" || text == ".inf";
 }
 
 std::string join(const std::vector<std::string>& items) {
@@ -47,7 +72,12 @@ YamlDocument YamlDocument::load(const std::string& file) {
 
 YamlDocument YamlDocument::parse(const std::string& text, const std::string& file_for_messages) {
   try {
-    return YamlDocument(YAML::Load(text), file_for_messages);
+    std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    if (documents.size() > 1) {
+      throw InputError(file_for_messages, YamlDocument::line_of(documents[1]),
+                       "a scene file holds one YAML document, this one holds " + std::to_string(documents.size()));
+    }
+    return YamlDocument(documents.empty() ? YAML::Node() : documents.front(), file_for_messages);
   } catch (const YAML::Exception& e) {
     throw InputError(file_for_messages, e.mark.is_null() ? 0 : e.mark.line + 1,
                      "invalid YAML: " + e.msg);
@@ -144,32 +174,45 @@ Eigen::Vector3d YamlMap::get_vec3(std::string_view key, const Eigen::Vector3d& f
 Eigen::Vector3d YamlMap::require_vec3(std::string_view key) { return yaml_vec3(doc_, required(key), path_of(key)); }
 
 double yaml_double(const YamlDocument& doc, const YAML::Node& node, const std::string& what) {
-  if (!node.IsScalar()) doc.fail(node, what + ": expected a number, got " + describe(node));
+  if (!node.IsScalar() || is_quoted(node)) doc.fail(node, what + ": expected a number, got " + (node.IsScalar() ? "the string " : "") + describe(node));
   const std::string& text = node.Scalar();
+  if (is_yaml_special_float(text)) doc.fail(node, what + ": expected a finite number, got '" + text + "'");
   char* end = nullptr;
   errno = 0;
   const double value = std::strtod(text.c_str(), &end);
   if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE) {
-    doc.fail(node, what + ": expected a number, got '" + text + "'");
+    doc.fail(node, what + ": expected a number, got " + describe(node));
   }
   if (!std::isfinite(value)) doc.fail(node, what + ": expected a finite number, got '" + text + "'");
   return value;
 }
 
 long long yaml_integer(const YamlDocument& doc, const YAML::Node& node, const std::string& what) {
-  if (!node.IsScalar()) doc.fail(node, what + ": expected an integer, got " + describe(node));
+  if (!node.IsScalar() || is_quoted(node)) doc.fail(node, what + ": expected an integer, got " + (node.IsScalar() ? "the string " : "") + describe(node));
   const std::string& text = node.Scalar();
   char* end = nullptr;
   errno = 0;
   const long long value = std::strtoll(text.c_str(), &end, 10);
   if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE) {
-    doc.fail(node, what + ": expected an integer, got '" + text + "'");
+    doc.fail(node, what + ": expected an integer, got " + describe(node));
+  }
+  return value;
+}
+
+std::uint64_t yaml_unsigned(const YamlDocument& doc, const YAML::Node& node, const std::string& what) {
+  if (!node.IsScalar() || is_quoted(node)) doc.fail(node, what + ": expected an unsigned integer, got " + (node.IsScalar() ? "the string " : "") + describe(node));
+  const std::string& text = node.Scalar();
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long value = std::strtoull(text.c_str(), &end, 10);
+  if (text.empty() || text[0] == '-' || end != text.c_str() + text.size() || errno == ERANGE) {
+    doc.fail(node, what + ": expected an unsigned integer, got " + describe(node));
   }
   return value;
 }
 
 bool yaml_bool(const YamlDocument& doc, const YAML::Node& node, const std::string& what) {
-  if (node.IsScalar()) {
+  if (node.IsScalar() && !is_quoted(node)) {
     const std::string& text = node.Scalar();
     if (text == "true" || text == "True" || text == "TRUE") return true;
     if (text == "false" || text == "False" || text == "FALSE") return false;

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <initializer_list>
 #include <optional>
 #include <set>
@@ -71,6 +72,7 @@ class YamlMap {
 // Scalar conversions with messages naming `what` (the key path).
 double yaml_double(const YamlDocument& doc, const YAML::Node& node, const std::string& what);
 long long yaml_integer(const YamlDocument& doc, const YAML::Node& node, const std::string& what);
+std::uint64_t yaml_unsigned(const YamlDocument& doc, const YAML::Node& node, const std::string& what);
 bool yaml_bool(const YamlDocument& doc, const YAML::Node& node, const std::string& what);
 std::string yaml_string(const YamlDocument& doc, const YAML::Node& node, const std::string& what);
 Eigen::Vector3d yaml_vec3(const YamlDocument& doc, const YAML::Node& node, const std::string& what);

@@ -1,1 +1,10 @@
+# CLI tests: they run the built radar4d binary as a user would.
+# Discover the test cases when ctest runs, so a file added to tests/data/bad_scenes/ is picked
+# up without a rebuild (the bad-scene cases are found in that folder at run time).
+set(CMAKE_GTEST_DISCOVER_TESTS_DISCOVERY_MODE PRE_TEST)
 
+radar4d_add_test(test_bad_scenes SOURCES test_bad_scenes.cpp)
+add_dependencies(test_bad_scenes radar4d)
+
+radar4d_add_test(test_determinism SOURCES test_determinism.cpp)
+add_dependencies(test_determinism radar4d)

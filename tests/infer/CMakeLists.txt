@@ -1,1 +1,6 @@
-
+# radar.pcd as a file format, read back through PCL itself and an independent Python reader.
+radar4d_add_test(test_radar_pcd SOURCES test_radar_pcd.cpp LIBS radar4d_infer ${PCL_LIBRARIES})
+target_include_directories(test_radar_pcd SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(test_radar_pcd PRIVATE ${PCL_DEFINITIONS})
+# Part of it runs `radar4d simulate`.
+add_dependencies(test_radar_pcd radar4d)
