@@ -126,6 +126,13 @@ TEST(SceneLoader, ErrorsNameTheFileAndLine) {
   }
 }
 
+TEST(SceneLoader, SeedsSpanTheFullUnsignedRange) {
+  TempDir dir;
+  std::string text = kScene;
+  text.replace(text.find("seed: 42"), 8, "seed: 18446744073709551615");
+  EXPECT_EQ(load(dir, text).seed, 18446744073709551615ULL);
+}
+
 TEST(Materials, MeshMaterialNamesMapOntoTheTable) {
   const MaterialTable table = MaterialTable::defaults();
   EXPECT_EQ(table.at(*table.resolve_mesh_material("Skin.001")).name, "skin");
