@@ -94,11 +94,13 @@ SimulatedFrame Simulator::simulate(int frame) {
   const Eigen::Matrix3f world_from_radar_rotation = out.world_from_radar.linear().cast<float>();
   const Eigen::Vector3f origin = out.world_from_radar.translation().cast<float>();
   rays_.resize(radar_rays.size());
-  for (size_t i = 0; i < radar_rays.size(); ++i) {
-    // t starts at 0 so surfaces nearer than range_min still occlude; their echoes are dropped.
-    rays_[i] = Ray{origin, world_from_radar_rotation * radar_rays[i].direction, 1e-3f,
-                   static_cast<float>(params.range_max_m)};
-  }
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, rays_.size(), kEchoBlock), [&](const tbb::blocked_range<size_t>& range) {
+    for (size_t i = range.begin(); i != range.end(); ++i) {
+      // t starts near 0 so surfaces nearer than range_min still occlude; their echoes are dropped.
+      rays_[i] = Ray{origin, world_from_radar_rotation * radar_rays[i].direction, 1e-3f,
+                     static_cast<float>(params.range_max_m)};
+    }
+  });
   hits_.resize(rays_.size());
   out.timings.rays_s = seconds_since(start);
 

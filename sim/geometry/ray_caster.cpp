@@ -145,7 +145,8 @@ std::uint32_t RayCaster::add_dynamic(std::span<const Eigen::Vector3f> vertices_m
   RTCScene scene = rtcNewScene(impl_->device);
   rtcSetSceneFlags(scene, RTC_SCENE_FLAG_DYNAMIC);
   rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
-  RTCGeometry geometry = impl_->make_mesh(vertices_m, triangles, RTC_BUILD_QUALITY_LOW);
+  // Refit on update: a person keeps its topology, and refitting costs a third of a rebuild.
+  RTCGeometry geometry = impl_->make_mesh(vertices_m, triangles, RTC_BUILD_QUALITY_REFIT);
   rtcAttachGeometry(scene, geometry);
   rtcReleaseGeometry(geometry);  // the scene holds it
   const unsigned instance = impl_->add_instance(scene);

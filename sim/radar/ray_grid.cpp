@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "core/rotation.hpp"
 
 namespace radar4d::sim {
@@ -13,27 +16,40 @@ constexpr std::uint64_t kBoxIndexStride = 1ULL << 40;
 
 // Appends one stratified ray per cell of an n_az × n_el grid over [az0, az1) × [el0, el1).
 // Elevation is drawn uniform in sin(el), so the ray is uniform in solid angle over its cell.
+// Rows are drawn in parallel into fixed slots (each ray's jitter is keyed by its grid index),
+// then the kept rays are appended in grid order: the result does not depend on threads.
 template <typename Keep>
 void add_grid(std::vector<RadarRay>& rays, double az0, double az1, double el0, double el1, int n_az, int n_el,
               const CounterRng& jitter, std::uint64_t index_base, Keep keep) {
   const double step_az = (az1 - az0) / n_az;
   const double step_el = (el1 - el0) / n_el;
-  for (int row = 0; row < n_el; ++row) {
-    const double lo = el0 + row * step_el;
-    const double hi = row + 1 == n_el ? el1 : lo + step_el;
-    const double sin_lo = std::sin(lo);
-    const double sin_hi = std::sin(hi);
-    const float solid_angle = static_cast<float>(step_az * (sin_hi - sin_lo));
-    for (int col = 0; col < n_az; ++col) {
-      const std::uint64_t index = index_base + static_cast<std::uint64_t>(row) * static_cast<std::uint64_t>(n_az) + col;
-      const double az = az0 + (col + jitter.uniform(index, 0)) * step_az;
-      const double el = std::asin(sin_lo + jitter.uniform(index, 1) * (sin_hi - sin_lo));
-      if (!keep(az, el)) continue;
-      const double c = std::cos(el);
-      rays.push_back(RadarRay{Eigen::Vector3f(static_cast<float>(c * std::cos(az)), static_cast<float>(c * std::sin(az)),
-                                              static_cast<float>(std::sin(el))),
-                              static_cast<float>(az), static_cast<float>(el), solid_angle});
+  const size_t slots = static_cast<size_t>(n_az) * static_cast<size_t>(n_el);
+  std::vector<RadarRay> drawn(slots);
+  std::vector<std::uint8_t> kept(slots, 0);
+  tbb::parallel_for(tbb::blocked_range<int>(0, n_el, 8), [&](const tbb::blocked_range<int>& rows) {
+    for (int row = rows.begin(); row != rows.end(); ++row) {
+      const double lo = el0 + row * step_el;
+      const double hi = row + 1 == n_el ? el1 : lo + step_el;
+      const double sin_lo = std::sin(lo);
+      const double sin_hi = std::sin(hi);
+      const float solid_angle = static_cast<float>(step_az * (sin_hi - sin_lo));
+      for (int col = 0; col < n_az; ++col) {
+        const size_t slot = static_cast<size_t>(row) * static_cast<size_t>(n_az) + static_cast<size_t>(col);
+        const std::uint64_t index = index_base + slot;
+        const double az = az0 + (col + jitter.uniform(index, 0)) * step_az;
+        const double z = sin_lo + jitter.uniform(index, 1) * (sin_hi - sin_lo);
+        const double el = std::asin(z);
+        if (!keep(az, el)) continue;
+        const double c = std::sqrt(1.0 - z * z);
+        drawn[slot] = RadarRay{Eigen::Vector3f(static_cast<float>(c * std::cos(az)), static_cast<float>(c * std::sin(az)),
+                                               static_cast<float>(z)),
+                               static_cast<float>(az), static_cast<float>(el), solid_angle};
+        kept[slot] = 1;
+      }
     }
+  }, tbb::simple_partitioner());
+  for (size_t slot = 0; slot < slots; ++slot) {
+    if (kept[slot]) rays.push_back(drawn[slot]);
   }
 }
 

@@ -74,10 +74,17 @@ World::World(const Scene& scene, const RayCasterOptions& caster_options) : scene
 
 void World::pose(double t_s) {
   for (Person& person : people_) {
+    // The heading is constant along a path segment, so the body translates rigidly: every
+    // vertex moves with the path velocity.
     const PathSample sample = person.spec->path.at(t_s);
     Eigen::Affine3f world_from_model = Eigen::Affine3f::Identity();
     world_from_model.translate(sample.position_m.cast<float>());
     world_from_model.rotate(Eigen::AngleAxisf(static_cast<float>(sample.heading_rad), Eigen::Vector3f::UnitZ()));
+    person.velocity_mps = sample.velocity_mps;
+    // A person who has not moved keeps its BVH: nothing to rebuild.
+    if (person.posed && person.world_from_model.matrix() == world_from_model.matrix()) continue;
+    person.posed = true;
+    person.world_from_model = world_from_model;
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
     Eigen::Vector3d hi = -lo;
     for (size_t v = 0; v < person.model_vertices_m.size(); ++v) {
@@ -86,9 +93,6 @@ void World::pose(double t_s) {
       hi = hi.cwiseMax(person.world_vertices_m[v].cast<double>());
     }
     person.box = {lo, hi};
-    // The heading is constant along a segment, so the body translates rigidly: every vertex
-    // moves with the path velocity.
-    person.velocity_mps = sample.velocity_mps;
     caster_.update_vertices(person.object, person.world_vertices_m);
   }
   caster_.commit();

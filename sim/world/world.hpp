@@ -55,6 +55,8 @@ class World {
     std::vector<Eigen::Vector3f> world_vertices_m;
     Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
     WorldBox box{};
+    Eigen::Affine3f world_from_model = Eigen::Affine3f::Identity();  // of the last pose
+    bool posed = false;
   };
 
   const Scene& scene_;
