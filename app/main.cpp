@@ -33,6 +33,15 @@ int main(int argc, char** argv) {
   auto add = [&](radar4d::app::Command command) { commands[app.get_subcommands({}).back()] = std::move(command); };
   add(radar4d::app::add_simulate_command(app));
 
+  auto is_subcommand = [&](const std::string& name) {
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      if (sub->get_name() == name) return true;
+    }
+    return false;
+  };
+  if (argc > 1 && argv[1][0] != '-' && !is_subcommand(argv[1])) {
+    return fail(2, std::string("unknown command '") + argv[1] + "' (see radar4d --help)");
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -8,3 +8,6 @@ add_dependencies(test_bad_scenes radar4d)
 
 radar4d_add_test(test_determinism SOURCES test_determinism.cpp)
 add_dependencies(test_determinism radar4d)
+
+radar4d_add_test(test_cli SOURCES test_cli.cpp)
+add_dependencies(test_cli radar4d)
