@@ -23,6 +23,7 @@ int fail(int code, const std::string& message) {
 int main(int argc, char** argv) {
   CLI::App app("radar4d: 4D imaging radar simulation and TMVA4D people segmentation", "radar4d");
   app.require_subcommand(1);
+  app.fallthrough();  // global options (--log-level) may follow the subcommand too
   app.set_version_flag("--version", "radar4d 0.1.0");
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "Log level: trace, debug, info, warn, error, off")

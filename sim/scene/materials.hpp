@@ -22,8 +22,9 @@ struct Material {
 
 class MaterialTable {
  public:
-  // The defaults of radar-model.md, with the person materials scaled so that a standing
-  // adult seen from the front sums to about −5 dBsm.
+  // The defaults of radar-model.md. With them the built-in 1.78 m humanoid seen from the front
+  // sums to −5.5 dBsm, the "about −5 dBsm" the spec asks for, so person materials need no
+  // extra scale (tests/sim/radar/test_analytic_physics.cpp checks it).
   static MaterialTable defaults();
 
   // Index of the material called exactly `name` (case-insensitive), if any.

@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "core/rotation.hpp"
+#include "sim/radar/ray_grid.hpp"
 #include "sim/simulator.hpp"
 #include "tests/sim/sim_test_scenes.hpp"
 
@@ -266,6 +267,46 @@ TEST(AnalyticPhysics, NeverMoreThanMaxPointsAndTheStrongestAreKept) {
   for (const auto& p : frame.radar.points) kept.push_back(p.power_db);
   std::sort(kept.begin(), kept.end(), std::greater<>());
   EXPECT_EQ(kept, strongest);
+}
+
+}  // namespace
+}  // namespace radar4d::sim
+
+namespace radar4d::sim {
+namespace {
+
+// radar-model.md: person materials are scaled so that a standing adult seen from the front
+// sums to about −5 dBsm at 77 GHz. Σσ over the rays that hit the person, several jitters.
+TEST(AnalyticPhysics, StandingAdultFromTheFrontSumsToAboutMinusFiveDbsm) {
+  TempDir dir;
+  const Scene scene = load_test_scene(
+      dir, scene_yaml("", "  - {model: humanoid, height_m: 1.78, position_m: [10, 0, 0], heading_deg: 180}\n"));
+  World world(scene, {});
+  const RadarParams& params = scene.sensors.radar.params;
+  std::vector<Eigen::Vector3d> corners;
+  for (int c = 0; c < 8; ++c) {
+    const WorldBox& b = world.person_box(0);
+    corners.emplace_back((c & 1) ? b.max_m.x() : b.min_m.x(), (c & 2) ? b.max_m.y() : b.min_m.y(),
+                         (c & 4) ? b.max_m.z() : b.min_m.z());
+  }
+  const std::vector<AngularBox> boxes = {*angular_box_of(corners, params)};
+  double sigma_sum = 0;
+  const int frames = 8;
+  for (int f = 0; f < frames; ++f) {
+    const auto radar_rays = generate_radar_rays(params, CounterRng(1, static_cast<std::uint64_t>(f), RandomStream::kRayJitter), boxes);
+    std::vector<Ray> rays;
+    for (const auto& r : radar_rays) rays.push_back(Ray{Eigen::Vector3f::Zero(), r.direction, 1e-3f, 42.0f});
+    std::vector<RayHit> hits(rays.size());
+    world.caster().intersect(rays, hits);
+    for (size_t i = 0; i < rays.size(); ++i) {
+      if (!hits[i].hit()) continue;
+      const SurfacePoint s = world.surface(hits[i]);
+      ASSERT_EQ(s.instance, 1);
+      sigma_sum += RadarModel::backscatter_m2(*s.material, hits[i].t_m, radar_rays[i].solid_angle_sr,
+                                              std::abs(hits[i].normal.dot(rays[i].direction)));
+    }
+  }
+  EXPECT_NEAR(to_db(sigma_sum / frames), -5.0, 1.0);
 }
 
 }  // namespace
