@@ -88,10 +88,7 @@ Command add_simulate_command(CLI::App& app) {
   cmd->add_option("--seed", options->seed, "Run seed (default: the scene's)");
   cmd->add_option("--threads", options->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_flag("--ascii", options->ascii, "Write ASCII PCD instead of binary");
-  return [cmd, options]() -> int {
-    (void)cmd;
-    return run_simulate(*options);
-  };
+  return [options]() { return run_simulate(*options); };
 }
 
 }  // namespace radar4d::app

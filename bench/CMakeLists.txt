@@ -1,1 +1,8 @@
+# Benchmark programs (plain executables, not tests). Build in Release:
+#   cmake -S . -B build-bench -DRADAR4D_BUILD_TESTS=OFF && cmake --build build-bench --target radar4d_sim_bench
+#   build-bench/bench/radar4d_sim_bench --threads 2
 
+# Frame rate, ray-stage throughput and a plain-Embree peer on a generated ~1M-triangle mine drift.
+# The benchmark is the peer, so it includes Embree itself (the product keeps it behind RayCaster).
+add_executable(radar4d_sim_bench sim_bench.cpp)
+target_link_libraries(radar4d_sim_bench PRIVATE radar4d_sim embree TBB::tbb)
