@@ -7,13 +7,16 @@ namespace {
 
 using nlohmann::ordered_json;
 
-ordered_json vec(const Eigen::Vector3d& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
+// Adding 0.0 turns −0.0 into 0.0, so the files do not show signed zeros.
+double tidy(double value) { return value + 0.0; }
+
+ordered_json vec(const Eigen::Vector3d& v) { return ordered_json::array({tidy(v.x()), tidy(v.y()), tidy(v.z())}); }
 
 // Row-major 4×4.
 ordered_json matrix(const Eigen::Isometry3d& t) {
   ordered_json rows = ordered_json::array();
   const Eigen::Matrix4d m = t.matrix();
-  for (int r = 0; r < 4; ++r) rows.push_back(ordered_json::array({m(r, 0), m(r, 1), m(r, 2), m(r, 3)}));
+  for (int r = 0; r < 4; ++r) rows.push_back(ordered_json::array({tidy(m(r, 0)), tidy(m(r, 1)), tidy(m(r, 2)), tidy(m(r, 3))}));
   return rows;
 }
 
@@ -22,7 +25,7 @@ ordered_json pose(const Eigen::Isometry3d& t) {
   const Eigen::Quaterniond q(t.linear());
   return ordered_json{{"position_m", vec(t.translation())},
                       {"rpy_deg", vec(rpy.unaryExpr([](double r) { return rad_to_deg(r); }))},
-                      {"quaternion_xyzw", ordered_json::array({q.x(), q.y(), q.z(), q.w()})},
+                      {"quaternion_xyzw", ordered_json::array({tidy(q.x()), tidy(q.y()), tidy(q.z()), tidy(q.w())})},
                       {"matrix", matrix(t)}};
 }
 
