@@ -38,3 +38,7 @@ foreach(header ${RADAR4D_HEADERS})
 endforeach()
 add_library(radar4d_header_check OBJECT ${RADAR4D_HEADER_UNITS})
 target_link_libraries(radar4d_header_check PRIVATE radar4d_sim radar4d_infer CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+
+# The committed meshes are exactly what the committed generator writes.
+add_test(NAME assets_regenerate_identically
+  COMMAND sh -c "out=$(mktemp -d) && $<TARGET_FILE:radar4d_make_assets> \"$out\" >/dev/null && diff -r \"$out/people\" '${RADAR4D_ROOT}/assets/people' && diff -r \"$out/primitives\" '${RADAR4D_ROOT}/assets/primitives'; status=$?; rm -rf \"$out\"; exit $status")
