@@ -18,17 +18,10 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-Eigen::Isometry3d isometry_of(const Transform& t) {
-  Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
-  m.translate(t.position_m);
-  m.rotate(rotation_from_rpy(t.rpy_deg.unaryExpr([](double d) { return deg_to_rad(d); })));
-  return m;
-}
-
 CameraCalibration camera_of(const CameraSpec& spec) {
   CameraCalibration c;
   c.intrinsics = PinholeIntrinsics::from_hfov(spec.width_px, spec.height_px, deg_to_rad(spec.hfov_deg));
-  c.body_from_mount = isometry_of(spec.mount);
+  c.body_from_mount = spec.mount.isometry();
   return c;
 }
 
@@ -36,7 +29,7 @@ CameraCalibration camera_of(const CameraSpec& spec) {
 
 SensorCalibration calibration_of(const SensorRig& rig) {
   SensorCalibration c;
-  c.body_from_radar = isometry_of(rig.radar.mount);
+  c.body_from_radar = rig.radar.mount.isometry();
   c.thermal = camera_of(rig.thermal);
   c.camera = camera_of(rig.camera);
   return c;

@@ -62,6 +62,15 @@ double RadarModel::backscatter_m2(const Material& m, double range_m, double soli
   return 4.0 * m.reflectivity * range_m * range_m * solid_angle_sr * lobe;
 }
 
+int RadarModel::doppler_cell(double doppler_mps) const {
+  return std::clamp(static_cast<int>(std::floor((doppler_mps + params_.doppler_max_mps) / params_.doppler_bin_mps)), 0,
+                    doppler_cells_ - 1);
+}
+
+std::uint64_t RadarModel::cell_key(std::uint64_t beam, std::uint64_t range_cell) const {
+  return beam * static_cast<std::uint64_t>(range_cells_) + range_cell;
+}
+
 double RadarModel::wrap_doppler(double doppler_mps) const {
   const double span = 2.0 * params_.doppler_max_mps;
   double wrapped = doppler_mps - span * std::floor((doppler_mps + params_.doppler_max_mps) / span);
@@ -144,7 +153,7 @@ std::vector<RadarPoint> RadarModel::detect(const std::vector<Echo>& echoes, std:
             cell.power += echoes[beam_echoes[cell.last]].power;
             ++cell.last;
           }
-          const std::uint64_t key = static_cast<std::uint64_t>(beam) * static_cast<std::uint64_t>(range_cells_) + rc;
+          const std::uint64_t key = cell_key(beam, rc);
           if (params_.speckle) cell.power *= speckle.exponential(key);
           cells.push_back(cell);
           i = cell.last;
@@ -170,8 +179,7 @@ std::vector<RadarPoint> RadarModel::detect(const std::vector<Echo>& echoes, std:
             weight += e.power;
             range_sum += e.power * e.range_m;
             direction_sum += e.power * e.direction.cast<double>();
-            const int bin = std::clamp(static_cast<int>(std::floor((e.doppler_mps + params_.doppler_max_mps) / params_.doppler_bin_mps)),
-                                       0, doppler_cells_ - 1);
+            const int bin = doppler_cell(e.doppler_mps);
             doppler_bins.emplace_back(bin, e.power);
             const std::uint32_t owner = (static_cast<std::uint32_t>(e.label) << 16) | e.instance;
             auto found = std::find_if(owners.begin(), owners.end(), [&](const auto& o) { return o.first == owner; });
@@ -194,8 +202,7 @@ std::vector<RadarPoint> RadarModel::detect(const std::vector<Echo>& echoes, std:
           double doppler_weight = 0.0, doppler_sum = 0.0;
           for (std::uint32_t i = cell.first; i < cell.last; ++i) {
             const Echo& e = echoes[beam_echoes[i]];
-            const int bin = std::clamp(static_cast<int>(std::floor((e.doppler_mps + params_.doppler_max_mps) / params_.doppler_bin_mps)),
-                                       0, doppler_cells_ - 1);
+            const int bin = doppler_cell(e.doppler_mps);
             if (bin != best_bin) continue;
             doppler_weight += e.power;
             doppler_sum += e.power * e.doppler_mps;
@@ -216,7 +223,7 @@ std::vector<RadarPoint> RadarModel::detect(const std::vector<Echo>& echoes, std:
           double az = std::atan2(d.y(), d.x());
           double el = std::asin(std::clamp(d.z(), -1.0, 1.0));
           double doppler = doppler_sum / doppler_weight;
-          const std::uint64_t key = static_cast<std::uint64_t>(beam) * static_cast<std::uint64_t>(range_cells_) + cell.range_cell;
+          const std::uint64_t key = cell_key(beam, cell.range_cell);
           if (params_.measurement_noise) {
             // σ = max(floor, resolution / √(2·SNR)) per measured quantity.
             const double scale = 1.0 / std::sqrt(two * snr_linear);
@@ -267,7 +274,7 @@ std::vector<RadarPoint> RadarModel::detect(const std::vector<Echo>& echoes, std:
       const double el = std::min(half_el_rad_, -half_el_rad_ + (ec + alarm.uniform(k, 5)) * el_bin_rad_);
       const double doppler = -params_.doppler_max_mps + alarm.uniform(k, 6) * 2.0 * params_.doppler_max_mps;
       const double snr_db = 10.0 * std::log10(threshold + alarm.exponential(k, 7));
-      const std::uint64_t key = (ec * az_cells_ + ac) * static_cast<std::uint64_t>(range_cells_) + rc;
+      const std::uint64_t key = cell_key(ec * static_cast<std::uint64_t>(az_cells_) + ac, rc);
       points.push_back({key, 1 + k, make_point(range_m, az, el, wrap_doppler(doppler), snr_db, params_, 0, 0)});
     }
     stats.false_alarms = count;

@@ -61,6 +61,10 @@ class RadarModel {
   int beams() const { return az_cells_ * el_cells_; }
 
  private:
+  int doppler_cell(double doppler_mps) const;
+  // Index of a range–azimuth–elevation cell: keys speckle and noise draws, and orders output.
+  std::uint64_t cell_key(std::uint64_t beam, std::uint64_t range_cell) const;
+
   RadarParams params_;
   int range_cells_, az_cells_, el_cells_, doppler_cells_;
   double half_az_rad_, half_el_rad_, az_bin_rad_, el_bin_rad_;

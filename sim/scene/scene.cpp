@@ -4,10 +4,15 @@
 
 namespace radar4d::sim {
 
-Eigen::Affine3d Transform::matrix() const {
-  Eigen::Affine3d m = Eigen::Affine3d::Identity();
+Eigen::Isometry3d Transform::isometry() const {
+  Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
   m.translate(position_m);
   m.rotate(rotation_from_rpy(rpy_deg.unaryExpr([](double d) { return deg_to_rad(d); })));
+  return m;
+}
+
+Eigen::Affine3d Transform::matrix() const {
+  Eigen::Affine3d m(isometry().matrix());
   m.scale(scale);
   return m;
 }

@@ -24,6 +24,8 @@ struct Transform {
 
   // parent_from_child = T · R(rpy) · S
   Eigen::Affine3d matrix() const;
+  // The rigid part T · R(rpy), for mounts (which have no scale).
+  Eigen::Isometry3d isometry() const;
 };
 
 struct WorldEntry {
