@@ -41,4 +41,4 @@ target_link_libraries(radar4d_header_check PRIVATE radar4d_sim radar4d_infer CLI
 
 # The committed meshes are exactly what the committed generator writes.
 add_test(NAME assets_regenerate_identically
-  COMMAND sh -c "out=$(mktemp -d) && $<TARGET_FILE:radar4d_make_assets> \"$out\" >/dev/null && diff -r \"$out/people\" '${RADAR4D_ROOT}/assets/people' && diff -r \"$out/primitives\" '${RADAR4D_ROOT}/assets/primitives'; status=$?; rm -rf \"$out\"; exit $status")
+  COMMAND sh -c "out=$(mktemp -d) && $<TARGET_FILE:radar4d_make_assets> \"$out\" >/dev/null && diff -r \"$out/people\" '${RADAR4D_ROOT}/assets/people' && diff -r \"$out/primitives\" '${RADAR4D_ROOT}/assets/primitives' && diff -r \"$out/environments\" '${RADAR4D_ROOT}/assets/environments' && diff -r \"$out/props\" '${RADAR4D_ROOT}/assets/props'; status=$?; rm -rf \"$out\"; exit $status")
