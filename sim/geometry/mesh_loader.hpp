@@ -1,11 +1,17 @@
-// Reads any mesh file assimp reads (glTF/GLB, OBJ, FBX, Collada, X, MD2, PLY, ...) into a
-// TriangleMesh: the node hierarchy's transforms are baked in, polygons are triangulated, and
-// each triangle keeps its material name. No axis conversion: a file's own frame is kept, and
-// the scene's transform places it. The only place that includes assimp.
+// Reads any mesh file assimp reads (glTF/GLB, OBJ, FBX, Collada, X, MD2, PLY, ...). The only
+// place that includes assimp.
+//
+// load() gives a static TriangleMesh with the node hierarchy's transforms baked in (for the
+// world); load_animated() keeps the hierarchy, the bones and the animation clips, and for
+// keyframed MD2 files every frame (for people). Polygons are triangulated and each triangle
+// keeps its material name. Axes: glTF files are turned from glTF's Y-up into REP 103 (x
+// forward = glTF +Z, y left = glTF +X, z up = glTF +Y); every other format keeps its own
+// frame, and the scene's transform places it.
 #pragma once
 
 #include <filesystem>
 
+#include "sim/geometry/animated_mesh.hpp"
 #include "sim/geometry/triangle_mesh.hpp"
 
 namespace radar4d::sim {
@@ -14,6 +20,9 @@ class MeshLoader {
  public:
   // InputError naming the mesh file when assimp cannot read it or it holds no triangles.
   static TriangleMesh load(const std::filesystem::path& file);
+  // The same, keeping what moves: the rest pose is the mesh as load() would place it (up to
+  // the glTF axis turn, which is returned in model_from_file instead of applied).
+  static AnimatedMesh load_animated(const std::filesystem::path& file);
 };
 
 }  // namespace radar4d::sim

@@ -34,6 +34,11 @@ MaterialTable MaterialTable::defaults() {
   // A dummy: a person-shaped target with clothing radar values at ambient temperature.
   table.set(make("dummy", 0.2, 0.3, 20, {}, 0, 0.9));
   for (const char* name : {"ground", "gravel"}) table.set(make(name, 0.1, 0.05, 5, {}, 0, 0.95));
+  // Added for the environments' props (not in radar-model.md): living wood holds water
+  // (ε ≈ 10 → ~0.15), tyre rubber ε ≈ 4 (~0.1), window glass ε ≈ 6 (~0.18, smooth, LWIR-opaque).
+  table.set(make("wood", 0.15, 0.1, 10, {}, 0, 0.95));
+  table.set(make("rubber", 0.1, 0.3, 20, {}, 0, 0.95));
+  table.set(make("glass", 0.18, 0.8, 100, {}, 0, 0.9));
   return table;
 }
 

@@ -62,8 +62,12 @@ struct PersonSpec {
   bool builtin = false;             // the built-in humanoid
   PersonKind kind = PersonKind::kPerson;
   double height_m = 1.75;           // scales the built-in humanoid
+  // stand | walk | run | crouch | lie (lie_supine) | lie_prone | lie_side | climb, or any
+  // clip name of the mesh; checked against the mesh when the world loads it.
   std::string action = "stand";
-  double phase_s = 0.0;
+  int action_line = 0;
+  double phase_s = 0.0;             // start offset into the action's cycle
+  double keyframe_rate_hz = 10.0;   // keyframed (MD2) meshes: frames per second
   PathTrajectory path;
   std::optional<double> heading_deg;  // as written, when the scene fixes the heading
   // For mesh models: applied in the model frame before the heading rotation.

@@ -298,9 +298,21 @@ class SceneParser {
         person.height_m = yaml_double(doc_, *height, path + ".height_m");
         if (!(person.height_m >= 0.3 && person.height_m <= 3.0)) doc_.fail(*height, path + ".height_m: must lie in [0.3, 3.0]");
       }
-      if (person.builtin) person.model_transform.scale = Eigen::Vector3d::Constant(person.height_m);
-      if (auto action = map.optional("action")) parse_action(*action, path, person);
+      if (person.builtin) person.model_transform.scale = Eigen::Vector3d::Constant(person.height_m / kBuiltinHumanoidHeight_m);
+      if (auto action = map.optional("action")) {
+        person.action = yaml_string(doc_, *action, path + ".action");
+        person.action_line = YamlDocument::line_of(*action);
+        if (person.action.empty()) doc_.fail(*action, path + ".action: must not be empty");
+      } else {
+        person.action_line = person.line;
+      }
       person.phase_s = map.get_double("phase_s", 0.0);
+      if (auto rate = map.optional("keyframe_rate_hz")) {
+        person.keyframe_rate_hz = yaml_double(doc_, *rate, path + ".keyframe_rate_hz");
+        if (!(person.keyframe_rate_hz > 0 && person.keyframe_rate_hz <= 1000)) {
+          doc_.fail(*rate, path + ".keyframe_rate_hz: must lie in (0, 1000]");
+        }
+      }
       if (!person.builtin) {
         person.model_transform.rpy_deg = map.get_vec3("rpy_deg", person.model_transform.rpy_deg);
         person.model_transform.scale = parse_scale(map, path, person.model_transform.scale);
@@ -324,21 +336,6 @@ class SceneParser {
       person.path = PathTrajectory(std::move(keys), heading);
       scene.people.push_back(std::move(person));
     }
-  }
-
-  void parse_action(const YAML::Node& node, const std::string& path, PersonSpec& person) {
-    const std::string action = yaml_string(doc_, node, path + ".action");
-    static const std::vector<std::string> animated = {"walk", "run", "crouch", "lie", "climb"};
-    if (action == "stand") {
-      person.action = action;
-      return;
-    }
-    if (std::find(animated.begin(), animated.end(), action) != animated.end()) {
-      doc_.fail(node, path + ".action: '" + action +
-                          "' needs the animated humanoid, which this version does not have yet (people are static: use 'stand')");
-    }
-    doc_.fail(node, path + ".action: unknown action '" + action +
-                        "' (expected stand, walk, run, crouch, lie or climb; static meshes have no animation clips)");
   }
 
   std::vector<PathKey> parse_path(const YAML::Node& node, const std::string& path) {
@@ -412,7 +409,7 @@ fs::path default_assets_dir() {
   return fs::path(RADAR4D_SOURCE_ASSETS_DIR);
 }
 
-fs::path builtin_humanoid_mesh(const fs::path& assets_dir) { return assets_dir / "people" / "mannequin.obj"; }
+fs::path builtin_humanoid_mesh(const fs::path& assets_dir) { return assets_dir / "people" / "humanoid.glb"; }
 
 Scene load_scene_from_text(const std::string& yaml_text, const std::string& file_for_messages,
                            const fs::path& base_dir, const SceneLoadOptions& options) {

@@ -25,8 +25,10 @@ Scene load_scene_from_text(const std::string& yaml_text, const std::string& file
 // The scene as resolved, every default filled in, as YAML that load_scene reads back.
 std::string resolved_scene_yaml(const Scene& scene);
 
-// The built-in humanoid's mesh (static mannequin until animation lands), 1 m tall, origin on
-// the ground under the pelvis, facing +x.
+// The built-in rigged humanoid (assets/people/humanoid.glb): kBuiltinHumanoidHeight_m tall,
+// origin on the ground under the pelvis, facing +x, with the clips stand, walk, run, crouch,
+// lie, lie_prone, lie_side and climb. A person's height_m scales it uniformly.
 std::filesystem::path builtin_humanoid_mesh(const std::filesystem::path& assets_dir);
+inline constexpr double kBuiltinHumanoidHeight_m = 1.75;
 
 }  // namespace radar4d::sim

@@ -132,6 +132,7 @@ std::string resolved_scene_yaml(const Scene& scene) {
     }
     out << YAML::Key << "action" << YAML::Value << person.action;
     out << YAML::Key << "phase_s" << YAML::Value << number(person.phase_s);
+    out << YAML::Key << "keyframe_rate_hz" << YAML::Value << number(person.keyframe_rate_hz);
     if (person.heading_deg) out << YAML::Key << "heading_deg" << YAML::Value << number(*person.heading_deg);
     out << YAML::Key << "path" << YAML::Value << YAML::BeginSeq;
     for (const auto& key : person.path.keys()) {

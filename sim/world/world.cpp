@@ -51,19 +51,45 @@ World::World(const Scene& scene, const RayCasterOptions& caster_options) : scene
   people_.reserve(scene.people.size());
   for (size_t i = 0; i < scene.people.size(); ++i) {
     const PersonSpec& spec = scene.people[i];
-    const TriangleMesh& source = load(spec.mesh, spec.line, "people[" + std::to_string(i) + "].model");
+    const std::string where = "people[" + std::to_string(i) + "]";
+    auto& cached = people_meshes_[spec.mesh];
+    if (!cached) {
+      try {
+        cached = std::make_unique<AnimatedMesh>(MeshLoader::load_animated(spec.mesh));
+      } catch (const InputError& e) {
+        throw InputError(scene.file.string(), spec.line, where + ".model: " + e.what());
+      }
+    }
+    const AnimatedMesh& source = *cached;
     Person person;
     person.spec = &spec;
-    const Eigen::Affine3f model = spec.model_transform.matrix().cast<float>();
-    person.model_vertices_m.reserve(source.vertices_m.size());
-    for (const auto& v : source.vertices_m) person.model_vertices_m.push_back(model * v);
-    person.world_vertices_m = person.model_vertices_m;
-    person.object = caster_.add_dynamic(person.world_vertices_m, source.triangles);
+    person.skinner = std::make_unique<Skinner>(source, spec.keyframe_rate_hz);
+    const std::optional<Motion> motion = person.skinner->find_motion(spec.action);
+    if (!motion) {
+      std::string clips;
+      for (const std::string& name : person.skinner->motion_names()) clips += (clips.empty() ? "" : ", ") + name;
+      throw InputError(scene.file.string(), spec.action_line,
+                       where + ".action: '" + spec.action + "' is not a clip of " + spec.mesh.filename().string() +
+                           " (it has: " + (clips.empty() ? "no clips" : clips) + "; 'stand' gives its rest pose)");
+    }
+    person.motion = *motion;
+    // A dummy is person-shaped but does not move its limbs: it holds the pose at phase_s.
+    person.limbs_move = spec.kind != PersonKind::kDummy && motion->duration_s > 0;
+    person.model_from_mesh = spec.model_transform.matrix().cast<float>();
+    person.triangles = source.mesh.triangles;
+    const size_t n = source.mesh.vertices_m.size();
+    person.mesh_vertices_m.resize(n);
+    person.mesh_velocities_mps.assign(n, Eigen::Vector3f::Zero());
+    person.world_vertices_m.resize(n);
+    person.world_velocities_mps.assign(n, Eigen::Vector3f::Zero());
+    person.skinner->pose(person.motion, spec.phase_s, person.mesh_vertices_m);
+    for (size_t v = 0; v < n; ++v) person.world_vertices_m[v] = person.model_from_mesh * person.mesh_vertices_m[v];
+    person.object = caster_.add_dynamic(person.world_vertices_m, person.triangles);
     objects_.resize(person.object + 1);
     Object& object = objects_[person.object];
     object.triangle_material = spec.kind == PersonKind::kDummy
-                                   ? std::vector<std::uint16_t>(source.triangle_count(), static_cast<std::uint16_t>(dummy))
-                                   : map_materials(source, scene.materials, clothing);
+                                   ? std::vector<std::uint16_t>(source.mesh.triangle_count(), static_cast<std::uint16_t>(dummy))
+                                   : map_materials(source.mesh, scene.materials, clothing);
     object.label = static_cast<std::uint16_t>(PointLabel::kPerson);
     object.instance = static_cast<std::uint16_t>(i + 1);
     object.person = static_cast<int>(i);
@@ -74,21 +100,43 @@ World::World(const Scene& scene, const RayCasterOptions& caster_options) : scene
 
 void World::pose(double t_s) {
   for (Person& person : people_) {
-    // The heading is constant along a path segment, so the body translates rigidly: every
-    // vertex moves with the path velocity.
+    // The heading is constant along a path segment, so the body frame translates: a vertex
+    // moves with the path velocity plus its own velocity in the body frame, rotated.
     const PathSample sample = person.spec->path.at(t_s);
     Eigen::Affine3f world_from_model = Eigen::Affine3f::Identity();
     world_from_model.translate(sample.position_m.cast<float>());
     world_from_model.rotate(Eigen::AngleAxisf(static_cast<float>(sample.heading_rad), Eigen::Vector3f::UnitZ()));
-    person.velocity_mps = sample.velocity_mps;
-    // A person who has not moved keeps its BVH: nothing to rebuild.
-    if (person.posed && person.world_from_model.matrix() == world_from_model.matrix()) continue;
+    const double clip_time = person.limbs_move ? t_s + person.spec->phase_s : person.spec->phase_s;
+    const Eigen::Vector3f path_velocity = sample.velocity_mps.cast<float>();
+    const bool same_shape = person.posed && clip_time == person.clip_time_s;
+    if (same_shape && person.world_from_model.matrix() == world_from_model.matrix()) {
+      // Nothing moved: keep the BVH. Velocities still follow the path (a hold has none).
+      for (size_t v = 0; v < person.world_velocities_mps.size(); ++v) {
+        person.world_velocities_mps[v] = path_velocity + world_from_model.linear() * person.mesh_velocities_mps[v];
+      }
+      continue;
+    }
+    if (!same_shape) {
+      std::vector<Eigen::Vector3f> skinned(person.mesh_vertices_m.size());
+      if (person.limbs_move) {
+        std::vector<Eigen::Vector3f> skinned_velocity(skinned.size());
+        person.skinner->pose_with_velocity(person.motion, clip_time, skinned, skinned_velocity);
+        const Eigen::Matrix3f linear = person.model_from_mesh.linear();
+        for (size_t v = 0; v < skinned.size(); ++v) person.mesh_velocities_mps[v] = linear * skinned_velocity[v];
+      } else {
+        person.skinner->pose(person.motion, clip_time, skinned);
+      }
+      for (size_t v = 0; v < skinned.size(); ++v) person.mesh_vertices_m[v] = person.model_from_mesh * skinned[v];
+    }
     person.posed = true;
+    person.clip_time_s = clip_time;
     person.world_from_model = world_from_model;
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
     Eigen::Vector3d hi = -lo;
-    for (size_t v = 0; v < person.model_vertices_m.size(); ++v) {
-      person.world_vertices_m[v] = world_from_model * person.model_vertices_m[v];
+    const Eigen::Matrix3f rotation = world_from_model.linear();
+    for (size_t v = 0; v < person.mesh_vertices_m.size(); ++v) {
+      person.world_vertices_m[v] = world_from_model * person.mesh_vertices_m[v];
+      person.world_velocities_mps[v] = path_velocity + rotation * person.mesh_velocities_mps[v];
       lo = lo.cwiseMin(person.world_vertices_m[v].cast<double>());
       hi = hi.cwiseMax(person.world_vertices_m[v].cast<double>());
     }
@@ -104,7 +152,16 @@ SurfacePoint World::surface(const RayHit& hit) const {
   out.material = &scene_.materials.at(object.triangle_material[hit.triangle]);
   out.label = object.label;
   out.instance = object.instance;
-  if (object.person >= 0) out.velocity_mps = people_[static_cast<size_t>(object.person)].velocity_mps;
+  if (object.person >= 0) {
+    // The velocity at the hit interpolates the triangle's vertex velocities (Embree's
+    // barycentrics: p = (1 − u − v)·p0 + u·p1 + v·p2).
+    const Person& person = people_[static_cast<size_t>(object.person)];
+    const auto& triangle = person.triangles[hit.triangle];
+    const auto& velocity = person.world_velocities_mps;
+    const Eigen::Vector3f v = (1.0f - hit.u - hit.v) * velocity[triangle[0]] + hit.u * velocity[triangle[1]] +
+                              hit.v * velocity[triangle[2]];
+    out.velocity_mps = v.cast<double>();
+  }
   return out;
 }
 

@@ -1,13 +1,21 @@
 // The posed world: static meshes and people placed in the world frame and handed to the ray
 // caster, with what a ray hit means for the radar (material, velocity, label). pose() moves the
-// people to a time; only their own BVHs are rebuilt.
+// people to a time: each is skinned (or keyframed) at its clip time, placed along its path, and
+// only its own BVH is refitted. Every vertex of a person has its own velocity: the path's plus
+// the animation's (central difference of skinned positions), so limbs show micro-Doppler.
 #pragma once
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <span>
 #include <vector>
 
+#include <map>
+#include <memory>
+
+#include "sim/geometry/animated_mesh.hpp"
 #include "sim/geometry/ray_caster.hpp"
+#include "sim/people/skinning.hpp"
 #include "sim/scene/scene.hpp"
 
 namespace radar4d::sim {
@@ -27,7 +35,7 @@ struct WorldBox {
 class World {
  public:
   // Loads every mesh (each file once). InputError naming the scene file and entry line when a
-  // mesh cannot be read.
+  // mesh cannot be read or a person's action is not a clip of its mesh.
   World(const Scene& scene, const RayCasterOptions& caster_options);
 
   // Places the people at time t and rebuilds their BVHs.
@@ -39,6 +47,12 @@ class World {
   size_t person_count() const { return people_.size(); }
   // World-frame bounding box of person i at the last pose() time.
   const WorldBox& person_box(size_t i) const { return people_[i].box; }
+  // World-frame vertices of person i at the last pose() time (the mesh the rays see), and
+  // their world-frame velocities.
+  std::span<const Eigen::Vector3f> person_world_vertices(size_t i) const { return people_[i].world_vertices_m; }
+  std::span<const Eigen::Vector3f> person_world_velocities(size_t i) const { return people_[i].world_velocities_mps; }
+  // The motion person i plays (its clip name, loop duration).
+  const Motion& person_motion(size_t i) const { return people_[i].motion; }
   size_t static_triangle_count() const { return static_triangles_; }
 
  private:
@@ -51,15 +65,21 @@ class World {
   struct Person {
     const PersonSpec* spec = nullptr;
     std::uint32_t object = 0;
-    std::vector<Eigen::Vector3f> model_vertices_m;  // in the model frame, model transform applied
-    std::vector<Eigen::Vector3f> world_vertices_m;
-    Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
+    std::unique_ptr<Skinner> skinner;
+    Motion motion;
+    bool limbs_move = false;  // false for a dummy and for motions that do not move
+    Eigen::Affine3f model_from_mesh = Eigen::Affine3f::Identity();  // the person's model transform
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+    std::vector<Eigen::Vector3f> mesh_vertices_m, mesh_velocities_mps;  // skinned, mesh frame
+    std::vector<Eigen::Vector3f> world_vertices_m, world_velocities_mps;
     WorldBox box{};
     Eigen::Affine3f world_from_model = Eigen::Affine3f::Identity();  // of the last pose
+    double clip_time_s = 0.0;                                         // of the last pose
     bool posed = false;
   };
 
   const Scene& scene_;
+  std::map<std::filesystem::path, std::unique_ptr<AnimatedMesh>> people_meshes_;  // by file, shared
   RayCaster caster_;
   std::vector<Object> objects_;  // by ray-caster object id
   std::vector<Person> people_;

@@ -7,3 +7,9 @@ radar4d_add_test(test_sim_scene
 radar4d_add_test(test_sim_geometry
   SOURCES geometry/test_ray_caster.cpp
   LIBS radar4d_sim)
+radar4d_add_test(test_sim_people
+  SOURCES people/test_skinning.cpp people/test_people_radar.cpp
+  LIBS radar4d_sim)
+radar4d_add_test(test_sim_camera
+  SOURCES camera/test_label_camera.cpp
+  LIBS radar4d_sim)

@@ -92,7 +92,8 @@ TEST(SceneLoader, ReadsEveryKeyAndFillsDefaults) {
   EXPECT_DOUBLE_EQ(scene.sensors.camera.hfov_deg, 60);
   ASSERT_EQ(scene.people.size(), 2u);
   EXPECT_TRUE(scene.people[0].builtin);
-  EXPECT_TRUE(scene.people[0].model_transform.scale.isApprox(Eigen::Vector3d::Constant(1.6)));
+  // height_m 1.6 scales the 1.75 m humanoid.
+  EXPECT_TRUE(scene.people[0].model_transform.scale.isApprox(Eigen::Vector3d::Constant(1.6 / kBuiltinHumanoidHeight_m)));
   EXPECT_NEAR(scene.people[0].path.at(2.0).heading_rad, M_PI / 2, 1e-12);
   EXPECT_EQ(scene.people[1].kind, PersonKind::kDummy);
   EXPECT_NEAR(*scene.people[1].path.fixed_heading_rad(), 30 * M_PI / 180, 1e-12);
