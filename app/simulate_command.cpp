@@ -1,4 +1,5 @@
-// radar4d simulate SCENE --out DIR: per frame radar.pcd and frame.json, and DIR/scene.yaml.
+// radar4d simulate SCENE --out DIR: per frame radar.pcd, labels.png (person ids in the thermal
+// camera frame) and frame.json, and DIR/scene.yaml.
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
 
@@ -12,6 +13,7 @@
 #include "app/progress.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "infer/io/label_png.hpp"
 #include "infer/io/radar_pcd.hpp"
 #include "sim/scene/scene_loader.hpp"
 #include "sim/simulator.hpp"
@@ -68,6 +70,7 @@ int run_simulate(const SimulateOptions& options) {
     fs::create_directories(folder);
     infer::write_radar_pcd(folder / "radar.pcd", result.radar.points,
                            options.ascii ? infer::PcdEncoding::kAscii : infer::PcdEncoding::kBinary);
+    infer::write_label_png(folder / "labels.png", simulator.thermal_labels(result));
     write_file_atomically(folder / "frame.json", frame_json(simulator, result).dump(2) + "\n");
     total_points += result.radar.points.size();
     progress.advance(static_cast<size_t>(frame) + 1);
@@ -81,7 +84,7 @@ int run_simulate(const SimulateOptions& options) {
 
 Command add_simulate_command(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
-  CLI::App* cmd = app.add_subcommand("simulate", "Simulate raw sensor outputs per frame (radar.pcd, frame.json)");
+  CLI::App* cmd = app.add_subcommand("simulate", "Simulate raw sensor outputs per frame (radar.pcd, labels.png, frame.json)");
   cmd->add_option("scene", options->scene, "Scene file (YAML, version 1)")->required();
   cmd->add_option("--out", options->out, "Output folder")->capture_default_str();
   cmd->add_option("--frames", options->frames, "Number of frames (default: the scene's)")->check(CLI::Range(1, 10000000));

@@ -11,7 +11,9 @@ add_library(radar4d_sim
   radar/radar_model.cpp
   geometry/mesh_loader.cpp
   geometry/ray_caster.cpp
+  people/skinning.cpp
   world/world.cpp
+  camera/label_camera.cpp
   simulator.cpp
 )
 target_link_libraries(radar4d_sim

@@ -4,9 +4,12 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <stdexcept>
+#include <string>
 
 #include "core/random.hpp"
 #include "core/rotation.hpp"
+#include "sim/camera/label_camera.hpp"
 #include "sim/radar/ray_grid.hpp"
 
 namespace radar4d::sim {
@@ -54,6 +57,15 @@ EgoState Simulator::ego_state(double t_s) const {
   return ego;
 }
 
+LabelImage Simulator::thermal_labels(const SimulatedFrame& frame) const {
+  // The world holds one pose at a time; labels of any other frame would show people elsewhere.
+  if (!posed_time_s_ || *posed_time_s_ != frame.ego.time_s) {
+    throw std::logic_error("thermal_labels: frame " + std::to_string(frame.radar.frame_index) +
+                           " is not the frame last simulated");
+  }
+  return render_person_labels(world_, calibration_.thermal, frame.ego.world_from_body);
+}
+
 SimulatedFrame Simulator::simulate(int frame) {
   using clock = std::chrono::steady_clock;
   SimulatedFrame out;
@@ -67,6 +79,7 @@ SimulatedFrame Simulator::simulate(int frame) {
 
   auto start = clock::now();
   world_.pose(t_s);
+  posed_time_s_ = t_s;
   out.timings.pose_s = seconds_since(start);
 
   start = clock::now();

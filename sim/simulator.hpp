@@ -4,9 +4,11 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/calibration.hpp"
+#include "core/label_image.hpp"
 #include "core/radar_point.hpp"
 #include "sim/geometry/ray_caster.hpp"
 #include "sim/radar/radar_model.hpp"
@@ -47,6 +49,10 @@ class Simulator {
   // Deterministic in (scene, seed, frame); frames may be simulated in any order.
   SimulatedFrame simulate(int frame);
 
+  // The thermal camera's person-id image (labels.png) of `frame`, ray cast through the world as
+  // simulate() posed it. std::logic_error unless `frame` is the last frame simulated.
+  LabelImage thermal_labels(const SimulatedFrame& frame) const;
+
   EgoState ego_state(double t_s) const;
   const SensorCalibration& calibration() const { return calibration_; }
   const Scene& scene() const { return scene_; }
@@ -63,6 +69,7 @@ class Simulator {
   SensorCalibration calibration_;
   std::vector<Ray> rays_;
   std::vector<RayHit> hits_;
+  std::optional<double> posed_time_s_;  // the time the world was last posed at by simulate()
 };
 
 // The calibration the scene's rig defines (mounts in the body frame, pinhole intrinsics).

@@ -4,3 +4,5 @@ target_include_directories(test_radar_pcd SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(test_radar_pcd PRIVATE ${PCL_DEFINITIONS})
 # Part of it runs `radar4d simulate`.
 add_dependencies(test_radar_pcd radar4d)
+# labels.png as a file format, read back by our reader and an independent Python one.
+radar4d_add_test(test_label_png SOURCES test_label_png.cpp LIBS radar4d_infer opencv_core opencv_imgcodecs)
