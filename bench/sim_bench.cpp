@@ -274,6 +274,7 @@ people:
     heading_deg: 180
   - model: humanoid  # walks 1.4 m/s back and forth between 7 and 27 m, in a lane clear of the others
     height_m: 1.65
+    action: walk
     path:
       - {t_s: 0.0, position_m: [7, -1.2, 0]}
       - {t_s: 14.3, position_m: [27, -1.2, 0]}
@@ -291,10 +292,11 @@ constexpr size_t kWalker = 1;  // index in people; its points carry instance kWa
 // ---------------------------------------------------------------------------------------------
 // The peer: every mesh in one flat Embree scene (no instances) and a plain rtcIntersect16 loop.
 
-// The world-frame triangles the simulator's World hands to the RayCaster, rebuilt with the same
-// steps (MeshLoader, the entry transform; for people the model transform and the pose at t_s),
-// in the same order, so peer geometry g is RayCaster object g.
-std::vector<TriangleMesh> world_triangles(const radar4d::sim::Scene& scene, double t_s) {
+// The world-frame triangles the simulator's World hands to the RayCaster: the static meshes
+// rebuilt with the same steps (MeshLoader, the entry transform), the people as the world posed
+// them for the last frame (skinned, placed on their paths), in the same order, so peer
+// geometry g is RayCaster object g.
+std::vector<TriangleMesh> world_triangles(const radar4d::sim::Scene& scene, const radar4d::sim::World& world) {
   using radar4d::sim::MeshLoader;
   std::vector<TriangleMesh> meshes;
   for (const auto& entry : scene.world) {
@@ -303,14 +305,10 @@ std::vector<TriangleMesh> world_triangles(const radar4d::sim::Scene& scene, doub
     for (auto& v : mesh.vertices_m) v = world_from_mesh * v;
     meshes.push_back(std::move(mesh));
   }
-  for (const auto& spec : scene.people) {
-    TriangleMesh mesh = MeshLoader::load(spec.mesh);
-    const Eigen::Affine3f model = spec.model_transform.matrix().cast<float>();
-    const auto sample = spec.path.at(t_s);
-    Eigen::Affine3f world_from_model = Eigen::Affine3f::Identity();
-    world_from_model.translate(sample.position_m.cast<float>());
-    world_from_model.rotate(Eigen::AngleAxisf(static_cast<float>(sample.heading_rad), Eigen::Vector3f::UnitZ()));
-    for (auto& v : mesh.vertices_m) v = world_from_model * (model * v);
+  for (size_t i = 0; i < scene.people.size(); ++i) {
+    TriangleMesh mesh = MeshLoader::load_animated(scene.people[i].mesh).mesh;
+    const auto posed = world.person_world_vertices(i);
+    mesh.vertices_m.assign(posed.begin(), posed.end());
     meshes.push_back(std::move(mesh));
   }
   return meshes;
@@ -557,7 +555,7 @@ int run(const Options& opt) {
   // --- 2. Ray stage: RayCaster vs the plain Embree loop, on the last frame's rays -------------
   const std::vector<Ray> frame_rays = simulator.last_rays();
   start = Clock::now();
-  const std::vector<TriangleMesh> meshes = world_triangles(scene, scene.frame_time_s(frame - 1));
+  const std::vector<TriangleMesh> meshes = world_triangles(scene, simulator.world());
   const PeerCaster peer(opt.threads, meshes);
   const double peer_build_s = seconds_since(start);
   size_t peer_triangles = 0;

@@ -5,7 +5,7 @@ name: yard_demo
 seed: 7
 frames: 20
 frame_rate_hz: 10
-tags: {environment: yard, motion: ego-motion, visibility: clear}
+tags: {environment: yard, motion: ego-motion, visibility: clear, action: mixed}
 
 world:
   - mesh: assets/primitives/plane.obj
@@ -49,6 +49,7 @@ people:
     heading_deg: 180
   - model: humanoid
     height_m: 1.65
+    action: walk
     path:
       - {t_s: 0, position_m: [22, -3, 0]}
       - {t_s: 2, position_m: [22, 1, 0]}

@@ -11,3 +11,9 @@ add_dependencies(test_determinism radar4d)
 
 radar4d_add_test(test_cli SOURCES test_cli.cpp)
 add_dependencies(test_cli radar4d)
+
+radar4d_add_test(test_scene_library SOURCES test_scene_library.cpp LIBS radar4d_sim)
+add_dependencies(test_scene_library radar4d)
+
+radar4d_add_test(test_simulate_labels SOURCES test_simulate_labels.cpp LIBS radar4d_infer)
+add_dependencies(test_simulate_labels radar4d)

@@ -42,23 +42,9 @@ BadScene read_expectations(const fs::path& file) {
   return scene;
 }
 
-std::vector<fs::path> bad_scene_files() {
-  std::vector<fs::path> files;
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(kBadScenes, ec)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".yaml") files.push_back(entry.path());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
+std::vector<fs::path> bad_scene_files() { return yaml_files_in(kBadScenes); }
 
-std::string test_name(const ::testing::TestParamInfo<fs::path>& info) {
-  std::string name = info.param.stem().string();
-  for (char& c : name) {
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  }
-  return name;
-}
+std::string test_name(const ::testing::TestParamInfo<fs::path>& info) { return test_name_of(info.param); }
 
 // Runs simulate on `scene` into a fresh temp folder and checks the bad-input contract.
 void expect_rejected(const fs::path& scene, int line, const std::string& expect) {

@@ -1,0 +1,80 @@
+// The scene library in scenes/: every scene simulates a few frames through the CLI (one test
+// per scene, found at run time), and together they cover the paper's conditions.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+
+#include "sim/scene/scene_loader.hpp"
+#include "tests/support/cli_support.hpp"
+
+namespace radar4d::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kScenes = fs::path(RADAR4D_SOURCE_DIR) / "scenes";
+
+std::vector<fs::path> library_scenes() { return yaml_files_in(kScenes); }
+
+std::string test_name(const ::testing::TestParamInfo<fs::path>& info) { return test_name_of(info.param); }
+
+class LibraryScene : public ::testing::TestWithParam<fs::path> {};
+
+TEST_P(LibraryScene, SimulatesAFewFrames) {
+  TempDir tmp;
+  const fs::path out = tmp / "out";
+  const CommandResult r = run_radar4d("simulate " + quote(GetParam()) + " --out " + quote(out) + " --frames 3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const sim::Scene scene = sim::load_scene(GetParam().string());
+  for (const char* frame : {"000000", "000001", "000002"}) {
+    for (const char* file : {"radar.pcd", "labels.png", "frame.json"}) {
+      const fs::path path = out / "frames" / frame / file;
+      EXPECT_TRUE(fs::is_regular_file(path)) << path;
+    }
+  }
+  for (const char* tag : {"environment", "motion", "action"}) {
+    EXPECT_TRUE(scene.tags.count(tag)) << GetParam().filename() << " lacks the tag '" << tag << "'";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, LibraryScene, ::testing::ValuesIn(library_scenes()), test_name);
+
+double horizontal_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a - b).head<2>().norm(); }
+
+TEST(SceneLibrary, CoversThePapersConditions) {
+  const auto files = library_scenes();
+  EXPECT_GE(files.size(), 16u);
+  std::set<std::string> environments, motions, actions;
+  bool dummy = false, lying = false, far = false, group = false;
+  const std::string readme = read_bytes(kScenes / "README.md");
+  for (const auto& file : files) {
+    EXPECT_NE(readme.find("`" + file.filename().string() + "`"), std::string::npos)
+        << "scenes/README.md does not list " << file.filename();
+    const sim::Scene scene = sim::load_scene(file.string());
+    if (scene.tags.count("environment")) environments.insert(scene.tags.at("environment"));
+    if (scene.tags.count("motion")) motions.insert(scene.tags.at("motion"));
+    const Eigen::Vector3d ego = scene.ego.at(0.0).position_m;
+    group = group || scene.people.size() >= 3;
+    for (const auto& person : scene.people) {
+      actions.insert(person.action);
+      dummy = dummy || person.kind == sim::PersonKind::kDummy;
+      lying = lying || person.action.rfind("lie", 0) == 0;
+      for (const auto& key : person.path.keys()) {
+        const double d = horizontal_distance(key.position_m, ego);
+        far = far || (d >= 30 && d <= 40);
+      }
+    }
+  }
+  for (const char* e : {"mine", "carwash", "tent", "forest"}) EXPECT_TRUE(environments.count(e)) << e;
+  for (const char* m : {"stationary", "ego-motion"}) EXPECT_TRUE(motions.count(m)) << m;
+  for (const char* a : {"stand", "walk", "run", "crouch", "climb"}) EXPECT_TRUE(actions.count(a)) << a;
+  EXPECT_TRUE(dummy) << "no scene has a dummy";
+  EXPECT_TRUE(lying) << "no scene has a person lying down";
+  EXPECT_TRUE(far) << "no scene has a person 30-40 m away";
+  EXPECT_TRUE(group) << "no scene has a group of 3 or more";
+}
+
+}  // namespace
+}  // namespace radar4d::testing
