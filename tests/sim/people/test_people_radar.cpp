@@ -107,6 +107,10 @@ TEST(PeopleRadar, LyingPeopleAreLow) {
       EXPECT_GT(box.max_m.y() - box.min_m.y(), 1.0) << action << ": stretched out along the heading";
     }
     EXPECT_GT(points, 0u) << action << ": the radar still sees a lying person";
+    const WorldBox& box = simulator.world().person_box(0);
+    std::printf("%-9s box %.2f x %.2f x %.2f m (height %.3f m), %zu points in 5 frames\n", action,
+                box.max_m.x() - box.min_m.x(), box.max_m.y() - box.min_m.y(), box.max_m.z() - box.min_m.z(),
+                box.max_m.z() - box.min_m.z(), points);
   }
 }
 
