@@ -1,5 +1,7 @@
 #include "app/frame_json.hpp"
 
+#include <utility>
+
 #include "core/rotation.hpp"
 
 namespace radar4d::app {
@@ -74,6 +76,23 @@ ordered_json frame_json(const sim::Simulator& simulator, const sim::SimulatedFra
                 {"peaks", frame.detection.peaks},
                 {"false_alarms", frame.detection.false_alarms},
                 {"dropped_by_max_points", frame.detection.dropped}};
+  // Per person its id (the `instance` of radar points and labels.png), what it is and does, and
+  // its world-frame bounding box at this frame's pose: render/ boxes each person in one colour.
+  const sim::World& world = simulator.world();
+  const auto& people = simulator.scene().people;
+  ordered_json people_json = ordered_json::array();
+  for (size_t i = 0; i < world.person_count() && i < people.size(); ++i) {
+    const sim::WorldBox& box = world.person_box(i);
+    people_json.push_back({{"instance", i + 1},
+                           {"kind", sim::to_string(people[i].kind)},
+                           {"action", people[i].action},
+                           {"box_world_m", {{"min", vec(box.min_m)}, {"max", vec(box.max_m)}}}});
+  }
+  j["people"] = std::move(people_json);
+  // The scene's free-form tags (environment, motion, visibility, ...), for captions.
+  ordered_json tags = ordered_json::object();
+  for (const auto& [key, value] : simulator.scene().tags) tags[key] = value;
+  j["scene_tags"] = std::move(tags);
   return j;
 }
 

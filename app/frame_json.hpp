@@ -1,4 +1,5 @@
-// frame.json: the time, ego pose and velocity, and the full sensor calibration of one frame.
+// frame.json: the time, ego pose and velocity, the full sensor calibration, the people (id, kind,
+// action, world-frame box) and the scene tags of one frame.
 #pragma once
 
 #include <nlohmann/json.hpp>

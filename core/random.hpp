@@ -18,6 +18,10 @@ enum class RandomStream : std::uint64_t {
   kFalseAlarmCount = 3,
   kFalseAlarm = 4,
   kMeasurementNoise = 5,
+  // The thermal detector's per-pixel offset and gain (drawn with frame 0: fixed over frames).
+  kThermalFixedPattern = 6,
+  // The thermal detector's temporal noise (NETD), per frame and pixel.
+  kThermalTemporal = 7,
 };
 
 // The SplitMix64 finalizer (Steele, Lea, Flood 2014): a bijective 64-bit mixer with full

@@ -1,9 +1,11 @@
-# Recorded and simulated data on disk (radar PCD and label PNGs today; heatmaps, Dataset4d and
+# Recorded and simulated data on disk (radar PCD, label and camera PNGs today; heatmaps, Dataset4d and
 # TMVA4D later).
 # Must not depend on sim/: recorded data uses it without a simulator.
 add_library(radar4d_infer
   io/radar_pcd.cpp
+  io/png_codec.cpp
   io/label_png.cpp
+  io/image_png.cpp
 )
 target_include_directories(radar4d_infer SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(radar4d_infer PRIVATE ${PCL_DEFINITIONS})

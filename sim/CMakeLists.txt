@@ -1,6 +1,7 @@
 # The simulator: scenes, motion, meshes (assimp), ray casting (Embree), the radar model.
 add_library(radar4d_sim
   scene/materials.cpp
+  scene/material_colors.cpp
   scene/scene.cpp
   scene/yaml_reader.cpp
   scene/scene_loader.cpp
@@ -14,6 +15,8 @@ add_library(radar4d_sim
   people/skinning.cpp
   world/world.cpp
   camera/label_camera.cpp
+  camera/lwir_band.cpp
+  camera/camera_images.cpp
   simulator.cpp
 )
 target_link_libraries(radar4d_sim

@@ -9,6 +9,7 @@
 
 #include "core/random.hpp"
 #include "core/rotation.hpp"
+#include "sim/camera/camera_images.hpp"
 #include "sim/camera/label_camera.hpp"
 #include "sim/radar/ray_grid.hpp"
 
@@ -57,13 +58,28 @@ EgoState Simulator::ego_state(double t_s) const {
   return ego;
 }
 
-LabelImage Simulator::thermal_labels(const SimulatedFrame& frame) const {
-  // The world holds one pose at a time; labels of any other frame would show people elsewhere.
+void Simulator::check_posed_for(const SimulatedFrame& frame, const char* what) const {
+  // The world holds one pose at a time; images of any other frame would show people elsewhere.
   if (!posed_time_s_ || *posed_time_s_ != frame.ego.time_s) {
-    throw std::logic_error("thermal_labels: frame " + std::to_string(frame.radar.frame_index) +
+    throw std::logic_error(std::string(what) + ": frame " + std::to_string(frame.radar.frame_index) +
                            " is not the frame last simulated");
   }
+}
+
+LabelImage Simulator::thermal_labels(const SimulatedFrame& frame) const {
+  check_posed_for(frame, "thermal_labels");
   return render_person_labels(world_, calibration_.thermal, frame.ego.world_from_body);
+}
+
+Rgb8Image Simulator::camera_image(const SimulatedFrame& frame) const {
+  check_posed_for(frame, "camera_image");
+  return render_color_image(world_, calibration_.camera, frame.ego.world_from_body);
+}
+
+TemperatureImage Simulator::thermal_image(const SimulatedFrame& frame) const {
+  check_posed_for(frame, "thermal_image");
+  return render_thermal_image(world_, calibration_.thermal, frame.ego.world_from_body, scene_.ambient_c, seed_,
+                              static_cast<std::uint64_t>(frame.radar.frame_index));
 }
 
 SimulatedFrame Simulator::simulate(int frame) {

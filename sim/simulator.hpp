@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/calibration.hpp"
+#include "core/image.hpp"
 #include "core/label_image.hpp"
 #include "core/radar_point.hpp"
 #include "sim/geometry/ray_caster.hpp"
@@ -52,6 +53,11 @@ class Simulator {
   // The thermal camera's person-id image (labels.png) of `frame`, ray cast through the world as
   // simulate() posed it. std::logic_error unless `frame` is the last frame simulated.
   LabelImage thermal_labels(const SimulatedFrame& frame) const;
+  // The color camera's image (camera.png) and the thermal camera's apparent temperatures
+  // (thermal.png) of `frame` (sim/camera/camera_images.hpp), with the scene's ambient and the
+  // run's seed; the same guard as thermal_labels.
+  Rgb8Image camera_image(const SimulatedFrame& frame) const;
+  TemperatureImage thermal_image(const SimulatedFrame& frame) const;
 
   EgoState ego_state(double t_s) const;
   const SensorCalibration& calibration() const { return calibration_; }
@@ -70,6 +76,9 @@ class Simulator {
   std::vector<Ray> rays_;
   std::vector<RayHit> hits_;
   std::optional<double> posed_time_s_;  // the time the world was last posed at by simulate()
+
+  // std::logic_error naming `what` unless `frame` is the frame the world is posed for.
+  void check_posed_for(const SimulatedFrame& frame, const char* what) const;
 };
 
 // The calibration the scene's rig defines (mounts in the body frame, pinhole intrinsics).

@@ -1,8 +1,5 @@
 #include "sim/camera/label_camera.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -16,17 +13,13 @@
 #include <vector>
 
 #include "core/radar_point.hpp"
+#include "sim/camera/ray_batches.hpp"
 
 namespace radar4d::sim {
 namespace {
 
-constexpr size_t kRayBlock = 1024;
 // Rays start just off the lens so a surface touching the camera still occludes.
 constexpr float kNearClip_m = 1e-3f;
-// Rays per batch given to the caster: enough to keep every thread busy, few enough that the ray
-// and hit buffers (~5 MB) stay warm instead of being faulted in afresh for every image (page
-// faults, not Embree, then dominated the cost), and bounded when a whole image is supersampled.
-constexpr size_t kBatchRays = size_t{1} << 16;
 constexpr int kMaxGrid = 64;
 
 // The person id a ray's first hit votes for; 0 for the static world or no hit.
@@ -76,46 +69,6 @@ class VoteTally {
   std::array<Entry, 4> inline_{};
   std::vector<Entry> overflow_;
   size_t distinct_ = 0;
-};
-
-// Casts rays for `items` work items of `rays_per_item` rays each, in batches of whole items of
-// at most kBatchRays rays (at least one item): make_ray(item, r) gives ray r of an item, and
-// consume(item, hits) gets that item's hits in ray order. Rays are made, cast and consumed in
-// parallel, each written and read by index, and the batches follow from the counts alone, so
-// the result does not depend on the thread count.
-class RayBatches {
- public:
-  template <class MakeRay, class Consume>
-  void cast(const World& world, size_t items, size_t rays_per_item, MakeRay make_ray, Consume consume) {
-    if (items == 0) return;
-    const size_t batch_items = std::max<size_t>(1, kBatchRays / rays_per_item);
-    const size_t capacity = std::min(items, batch_items) * rays_per_item;
-    if (rays_.size() < capacity) {
-      rays_.resize(capacity);
-      hits_.resize(capacity);
-    }
-    for (size_t first = 0; first < items; first += batch_items) {
-      const size_t count = std::min(batch_items, items - first);
-      const size_t ray_count = count * rays_per_item;
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, ray_count, kRayBlock), [&](const tbb::blocked_range<size_t>& range) {
-        for (size_t r = range.begin(); r != range.end(); ++r) {
-          rays_[r] = make_ray(first + r / rays_per_item, r % rays_per_item);
-        }
-      });
-      world.caster().intersect(std::span<const Ray>(rays_.data(), ray_count),
-                               std::span<RayHit>(hits_.data(), ray_count));
-      const size_t item_block = std::max<size_t>(1, kRayBlock / rays_per_item);
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, count, item_block), [&](const tbb::blocked_range<size_t>& range) {
-        for (size_t i = range.begin(); i != range.end(); ++i) {
-          consume(first + i, std::span<const RayHit>(hits_.data() + i * rays_per_item, rays_per_item));
-        }
-      });
-    }
-  }
-
- private:
-  std::vector<Ray> rays_;
-  std::vector<RayHit> hits_;
 };
 
 struct PixelRect {
@@ -212,7 +165,9 @@ LabelImage render_person_labels(const World& world, const CameraCalibration& cam
   batches.cast(
       world, pixel_count, 1,
       [&](size_t pixel, size_t) { return pixel_centre_ray(k, world_from_optical, u_of(pixel), v_of(pixel)); },
-      [&](size_t pixel, std::span<const RayHit> hit) { labels.ids[pixel] = person_id_of(world, hit[0]); });
+      [&](size_t pixel, std::span<const Ray>, std::span<const RayHit> hit) {
+        labels.ids[pixel] = person_id_of(world, hit[0]);
+      });
 
   // The pixels of some person's box, in pixel order.
   std::vector<std::uint8_t> near_person(pixel_count, 0);
@@ -240,7 +195,7 @@ LabelImage render_person_labels(const World& world, const CameraCalibration& cam
         return pixel_subsample_ray(k, world_from_optical, u_of(pixel), v_of(pixel), static_cast<int>(sub) % n,
                                    static_cast<int>(sub) / n, n);
       },
-      [&](size_t item, std::span<const RayHit> sub_hits) {
+      [&](size_t item, std::span<const Ray>, std::span<const RayHit> sub_hits) {
         const std::uint32_t pixel = pixels[item];
         VoteTally tally;
         tally.vote(labels.ids[pixel]);
@@ -273,7 +228,7 @@ LabelImage render_person_labels(const World& world, const CameraCalibration& cam
         return pixel_subsample_ray(k, world_from_optical, u_of(pixel), v_of(pixel), static_cast<int>(sub) % m,
                                    static_cast<int>(sub) / m, m);
       },
-      [&](size_t item, std::span<const RayHit> sub_hits) {
+      [&](size_t item, std::span<const Ray>, std::span<const RayHit> sub_hits) {
         VoteTally tally;
         for (const RayHit& hit : sub_hits) tally.vote(person_id_of(world, hit));
         labels.ids[rim[item]] = tally.winner();

@@ -4,16 +4,21 @@
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/version.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
+#include <string>
 
 #include "core/error.hpp"
+#include "sim/scene/material_colors.hpp"
 
 namespace radar4d::sim {
 namespace {
@@ -55,14 +60,37 @@ const aiScene* read(Assimp::Importer& importer, const fs::path& file, unsigned f
   return scene;
 }
 
+// The colour the file gives a material: glTF's base colour (assimp also maps it to the diffuse
+// colour, but the base colour is the one glTF defines), else the diffuse colour other formats
+// have; clamped to [0, 1]. std::nullopt when the file gives none or a non-finite one.
+std::optional<std::array<float, 3>> file_color(const aiMaterial* material, bool gltf) {
+  aiColor4D color;
+  bool found = gltf && material->Get(AI_MATKEY_BASE_COLOR, color) == AI_SUCCESS;
+  if (!found) {
+    aiColor3D diffuse;
+    found = material->Get(AI_MATKEY_COLOR_DIFFUSE, diffuse) == AI_SUCCESS;
+    color = aiColor4D(diffuse.r, diffuse.g, diffuse.b, 1.0f);
+  }
+  if (!found || !std::isfinite(color.r) || !std::isfinite(color.g) || !std::isfinite(color.b)) return std::nullopt;
+  return std::array<float, 3>{std::clamp(color.r, 0.0f, 1.0f), std::clamp(color.g, 0.0f, 1.0f),
+                              std::clamp(color.b, 0.0f, 1.0f)};
+}
+
 void read_materials(const aiScene* scene, const fs::path& file, TriangleMesh& mesh) {
   mesh.material_names.reserve(scene->mNumMaterials);
+  mesh.material_colors.reserve(scene->mNumMaterials);
+  const bool gltf = is_gltf(file);
   for (unsigned i = 0; i < scene->mNumMaterials; ++i) {
     aiString name;
     if (scene->mMaterials[i]->Get(AI_MATKEY_NAME, name) != AI_SUCCESS) name = "";
     mesh.material_names.emplace_back(name.C_Str());
+    mesh.material_colors.push_back(
+        file_color(scene->mMaterials[i], gltf).value_or(fallback_material_color(mesh.material_names.back())));
   }
-  if (mesh.material_names.empty()) mesh.material_names.emplace_back("");
+  if (mesh.material_names.empty()) {
+    mesh.material_names.emplace_back("");
+    mesh.material_colors.push_back(kUnknownMaterialColor);
+  }
   if (mesh.material_names.size() > std::numeric_limits<std::uint16_t>::max()) fail(file, "too many materials (more than 65535)");
 }
 
@@ -325,6 +353,13 @@ TriangleMesh MeshLoader::load(const fs::path& file) {
 
 AnimatedMesh MeshLoader::load_animated(const fs::path& file) {
   return is_md2(file) ? load_keyframed(file) : load_skeletal(file);
+}
+
+std::string MeshLoader::library_version() {
+  char revision[16];
+  std::snprintf(revision, sizeof revision, "%x", aiGetVersionRevision());
+  return "assimp " + std::to_string(aiGetVersionMajor()) + "." + std::to_string(aiGetVersionMinor()) + "." +
+         std::to_string(aiGetVersionPatch()) + " (revision " + revision + ")";
 }
 
 }  // namespace radar4d::sim

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "sim/geometry/animated_mesh.hpp"
 #include "sim/geometry/triangle_mesh.hpp"
@@ -23,6 +24,9 @@ class MeshLoader {
   // The same, keeping what moves: the rest pose is the mesh as load() would place it (up to
   // the glTF axis turn, which is returned in model_from_file instead of applied).
   static AnimatedMesh load_animated(const std::filesystem::path& file);
+  // The version the linked assimp reports, e.g. "assimp 5.2.4 (revision 0)" (Debian 12's 5.2.5
+  // package reports 5.2.4), for result fingerprints.
+  static std::string library_version();
 };
 
 }  // namespace radar4d::sim

@@ -9,33 +9,10 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/yaml_text.hpp"
 
 namespace radar4d::sim {
 namespace {
-
-// A scalar as it may be shown in a message: printable ASCII only, at most 60 characters, so
-// a binary file handed over as a scene cannot garble the terminal.
-std::string printable(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (out.size() >= 60) {
-      out += "...";
-      break;
-    }
-    out += (c >= 0x20 && c < 0x7f) ? c : '?';
-  }
-  return out;
-}
-
-std::string describe(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Null: return "nothing";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Scalar: return "'" + printable(node.Scalar()) + "'";
-    default: return "an undefined value";
-  }
-}
 
 // A quoted scalar ("1") is a string in YAML, even when its text looks like a number.
 bool is_quoted(const YAML::Node& node) { return node.Tag() == "!"; }
@@ -84,11 +61,7 @@ YamlDocument YamlDocument::parse(const std::string& text, const std::string& fil
   }
 }
 
-int YamlDocument::line_of(const YAML::Node& node) {
-  if (!node.IsDefined()) return 0;
-  const YAML::Mark mark = node.Mark();
-  return mark.is_null() ? 0 : mark.line + 1;
-}
+int YamlDocument::line_of(const YAML::Node& node) { return yaml_line_of(node); }
 
 void YamlDocument::fail(const YAML::Node& at, const std::string& what) const {
   throw InputError(file_, line_of(at), what);
@@ -100,7 +73,7 @@ YamlMap::YamlMap(const YamlDocument& doc, const YAML::Node& node, std::string pa
     : doc_(doc), node_(node), path_(std::move(path)) {
   if (!node_.IsMap()) {
     doc_.fail(node_, (path_.empty() ? std::string("the file") : path_) + ": expected a mapping, got " +
-                         describe(node_));
+                         yaml_describe(node_));
   }
   std::set<std::string> seen;
   for (const auto& item : node_) {
@@ -174,39 +147,39 @@ Eigen::Vector3d YamlMap::get_vec3(std::string_view key, const Eigen::Vector3d& f
 Eigen::Vector3d YamlMap::require_vec3(std::string_view key) { return yaml_vec3(doc_, required(key), path_of(key)); }
 
 double yaml_double(const YamlDocument& doc, const YAML::Node& node, const std::string& what) {
-  if (!node.IsScalar() || is_quoted(node)) doc.fail(node, what + ": expected a number, got " + (node.IsScalar() ? "the string " : "") + describe(node));
+  if (!node.IsScalar() || is_quoted(node)) doc.fail(node, what + ": expected a number, got " + (node.IsScalar() ? "the string " : "") + yaml_describe(node));
   const std::string& text = node.Scalar();
   if (is_yaml_special_float(text)) doc.fail(node, what + ": expected a finite number, got '" + text + "'");
   char* end = nullptr;
   errno = 0;
   const double value = std::strtod(text.c_str(), &end);
   if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE) {
-    doc.fail(node, what + ": expected a number, got " + describe(node));
+    doc.fail(node, what + ": expected a number, got " + yaml_describe(node));
   }
   if (!std::isfinite(value)) doc.fail(node, what + ": expected a finite number, got '" + text + "'");
   return value;
 }
 
 long long yaml_integer(const YamlDocument& doc, const YAML::Node& node, const std::string& what) {
-  if (!node.IsScalar() || is_quoted(node)) doc.fail(node, what + ": expected an integer, got " + (node.IsScalar() ? "the string " : "") + describe(node));
+  if (!node.IsScalar() || is_quoted(node)) doc.fail(node, what + ": expected an integer, got " + (node.IsScalar() ? "the string " : "") + yaml_describe(node));
   const std::string& text = node.Scalar();
   char* end = nullptr;
   errno = 0;
   const long long value = std::strtoll(text.c_str(), &end, 10);
   if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE) {
-    doc.fail(node, what + ": expected an integer, got " + describe(node));
+    doc.fail(node, what + ": expected an integer, got " + yaml_describe(node));
   }
   return value;
 }
 
 std::uint64_t yaml_unsigned(const YamlDocument& doc, const YAML::Node& node, const std::string& what) {
-  if (!node.IsScalar() || is_quoted(node)) doc.fail(node, what + ": expected an unsigned integer, got " + (node.IsScalar() ? "the string " : "") + describe(node));
+  if (!node.IsScalar() || is_quoted(node)) doc.fail(node, what + ": expected an unsigned integer, got " + (node.IsScalar() ? "the string " : "") + yaml_describe(node));
   const std::string& text = node.Scalar();
   char* end = nullptr;
   errno = 0;
   const unsigned long long value = std::strtoull(text.c_str(), &end, 10);
   if (text.empty() || text[0] == '-' || end != text.c_str() + text.size() || errno == ERANGE) {
-    doc.fail(node, what + ": expected an unsigned integer, got " + describe(node));
+    doc.fail(node, what + ": expected an unsigned integer, got " + yaml_describe(node));
   }
   return value;
 }
@@ -217,12 +190,12 @@ bool yaml_bool(const YamlDocument& doc, const YAML::Node& node, const std::strin
     if (text == "true" || text == "True" || text == "TRUE") return true;
     if (text == "false" || text == "False" || text == "FALSE") return false;
   }
-  doc.fail(node, what + ": expected true or false, got " + describe(node));
+  doc.fail(node, what + ": expected true or false, got " + yaml_describe(node));
 }
 
 std::string yaml_string(const YamlDocument& doc, const YAML::Node& node, const std::string& what) {
   if (!node.IsScalar() || node.Scalar().empty()) {
-    doc.fail(node, what + ": expected a non-empty string, got " + describe(node));
+    doc.fail(node, what + ": expected a non-empty string, got " + yaml_describe(node));
   }
   return node.Scalar();
 }
@@ -230,7 +203,7 @@ std::string yaml_string(const YamlDocument& doc, const YAML::Node& node, const s
 Eigen::Vector3d yaml_vec3(const YamlDocument& doc, const YAML::Node& node, const std::string& what) {
   if (!node.IsSequence() || node.size() != 3) {
     doc.fail(node, what + ": expected a list of 3 numbers, got " +
-                       (node.IsSequence() ? "a list of " + std::to_string(node.size()) : describe(node)));
+                       (node.IsSequence() ? "a list of " + std::to_string(node.size()) : yaml_describe(node)));
   }
   Eigen::Vector3d out;
   for (int i = 0; i < 3; ++i) out[i] = yaml_double(doc, node[i], what + "[" + std::to_string(i) + "]");
@@ -238,7 +211,7 @@ Eigen::Vector3d yaml_vec3(const YamlDocument& doc, const YAML::Node& node, const
 }
 
 const YAML::Node& yaml_sequence(const YamlDocument& doc, const YAML::Node& node, const std::string& what) {
-  if (!node.IsSequence()) doc.fail(node, what + ": expected a list, got " + describe(node));
+  if (!node.IsSequence()) doc.fail(node, what + ": expected a list, got " + yaml_describe(node));
   return node;
 }
 

@@ -1,11 +1,13 @@
 #include "sim/world/world.hpp"
 
+#include <array>
 #include <map>
 
 #include "core/error.hpp"
 #include "core/radar_point.hpp"
 #include "core/rotation.hpp"
 #include "sim/geometry/mesh_loader.hpp"
+#include "sim/scene/material_colors.hpp"
 
 namespace radar4d::sim {
 namespace {
@@ -18,6 +20,31 @@ std::vector<std::uint16_t> map_materials(const TriangleMesh& mesh, const Materia
   std::vector<std::uint16_t> per_triangle(mesh.triangle_count());
   for (size_t t = 0; t < per_triangle.size(); ++t) per_triangle[t] = by_name[mesh.triangle_material[t]];
   return per_triangle;
+}
+
+// The table colour of a material, for surfaces whose mesh does not say what they are.
+std::array<float, 3> table_color(const Material& material) {
+  return table_material_color(material.name).value_or(kUnknownMaterialColor);
+}
+
+// One colour per mesh material name. A name the material table knows keeps the mesh's own
+// colour (the file says what the surface is and how it looks: the humanoid's skin, the mine's
+// rock). A name it does not know ("default", assimp's "DefaultMaterial") takes the scene's
+// material for the entry, and then its table colour too: the scene author's `material: ground`
+// on a grey primitive plane should look like ground.
+std::vector<std::array<float, 3>> map_colors(const TriangleMesh& mesh, const MaterialTable& table, int fallback) {
+  std::vector<std::array<float, 3>> colors(mesh.material_names.size());
+  for (size_t i = 0; i < colors.size(); ++i) {
+    const std::string& name = mesh.material_names[i];
+    if (!table.resolve_mesh_material(name)) {
+      colors[i] = table_color(table.at(fallback));
+    } else if (i < mesh.material_colors.size()) {
+      colors[i] = mesh.material_colors[i];
+    } else {
+      colors[i] = fallback_material_color(name);
+    }
+  }
+  return colors;
 }
 
 }  // namespace
@@ -43,6 +70,8 @@ World::World(const Scene& scene, const RayCasterOptions& caster_options) : scene
     const std::uint32_t id = caster_.add_static(placed);
     objects_.resize(id + 1);
     objects_[id].triangle_material = map_materials(source, scene.materials, entry.default_material);
+    objects_[id].colors = map_colors(source, scene.materials, entry.default_material);
+    objects_[id].triangle_color = source.triangle_material;
     static_triangles_ += placed.triangle_count();
   }
 
@@ -90,6 +119,13 @@ World::World(const Scene& scene, const RayCasterOptions& caster_options) : scene
     object.triangle_material = spec.kind == PersonKind::kDummy
                                    ? std::vector<std::uint16_t>(source.mesh.triangle_count(), static_cast<std::uint16_t>(dummy))
                                    : map_materials(source.mesh, scene.materials, clothing);
+    if (spec.kind == PersonKind::kDummy) {
+      object.colors = {table_color(scene.materials.at(dummy))};
+      object.triangle_color.assign(source.mesh.triangle_count(), 0);
+    } else {
+      object.colors = map_colors(source.mesh, scene.materials, clothing);
+      object.triangle_color = source.mesh.triangle_material;
+    }
     object.label = static_cast<std::uint16_t>(PointLabel::kPerson);
     object.instance = static_cast<std::uint16_t>(i + 1);
     object.person = static_cast<int>(i);
@@ -150,6 +186,7 @@ SurfacePoint World::surface(const RayHit& hit) const {
   const Object& object = objects_[hit.object];
   SurfacePoint out;
   out.material = &scene_.materials.at(object.triangle_material[hit.triangle]);
+  out.color = object.colors[object.triangle_color[hit.triangle]];
   out.label = object.label;
   out.instance = object.instance;
   if (object.person >= 0) {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -25,6 +26,10 @@ struct SurfacePoint {
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();  // world frame
   std::uint16_t label = 0;                                  // PointLabel
   std::uint16_t instance = 0;                               // person id, 0 for the world
+  // Base colour for the color camera, linear RGB in [0, 1]: the mesh file's colour where its
+  // material name is in the material table, else the table colour of the material the triangle
+  // takes (the scene entry's `material`, clothing for people, the dummy colour for a dummy).
+  std::array<float, 3> color = {0.5f, 0.5f, 0.5f};
 };
 
 struct WorldBox {
@@ -58,6 +63,8 @@ class World {
  private:
   struct Object {
     std::vector<std::uint16_t> triangle_material;  // index into the scene's material table
+    std::vector<std::uint16_t> triangle_color;     // index into colors
+    std::vector<std::array<float, 3>> colors;      // linear RGB, one per mesh material
     std::uint16_t label = 0;
     std::uint16_t instance = 0;
     int person = -1;  // index into people_, or −1 for the static world

@@ -35,9 +35,9 @@ TEST(Determinism, ThreadCountAndRepeatGiveIdenticalBytes) {
   const auto t2a = read_tree(tmp / "t2a");
   const auto t2b = read_tree(tmp / "t2b");
 
-  // The expected layout: six frame folders, each with radar.pcd, labels.png and frame.json, and
-  // scene.yaml.
-  ASSERT_EQ(t1.size(), 6u * 3 + 1);
+  // The expected layout: six frame folders, each with radar.pcd, camera.png, thermal.png,
+  // labels.png and frame.json, and scene.yaml.
+  ASSERT_EQ(t1.size(), 6u * 5 + 1);
   EXPECT_TRUE(t1.count("scene.yaml"));
   long total_points = 0;
   for (int f = 0; f < 6; ++f) {
@@ -46,6 +46,8 @@ TEST(Determinism, ThreadCountAndRepeatGiveIdenticalBytes) {
     ASSERT_TRUE(t1.count(std::string(folder) + "radar.pcd")) << folder;
     ASSERT_TRUE(t1.count(std::string(folder) + "frame.json")) << folder;
     ASSERT_TRUE(t1.count(std::string(folder) + "labels.png")) << folder;
+    ASSERT_TRUE(t1.count(std::string(folder) + "camera.png")) << folder;
+    ASSERT_TRUE(t1.count(std::string(folder) + "thermal.png")) << folder;
     const long points = pcd_points(t1.at(std::string(folder) + "radar.pcd"));
     EXPECT_GT(points, 0) << folder << "radar.pcd has no points";
     total_points += std::max(points, 0L);

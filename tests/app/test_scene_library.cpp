@@ -29,7 +29,7 @@ TEST_P(LibraryScene, SimulatesAFewFrames) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const sim::Scene scene = sim::load_scene(GetParam().string());
   for (const char* frame : {"000000", "000001", "000002"}) {
-    for (const char* file : {"radar.pcd", "labels.png", "frame.json"}) {
+    for (const char* file : {"radar.pcd", "camera.png", "thermal.png", "labels.png", "frame.json"}) {
       const fs::path path = out / "frames" / frame / file;
       EXPECT_TRUE(fs::is_regular_file(path)) << path;
     }

@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 
+#include "core/frame_naming.hpp"
 #include "core/error.hpp"
 #include "core/label_image.hpp"
 #include "infer/io/label_png.hpp"
@@ -17,12 +18,6 @@ namespace radar4d::testing {
 namespace {
 
 const fs::path kYard = fs::path(RADAR4D_SOURCE_DIR) / "scenes" / "yard_demo.yaml";
-
-std::string frame_folder(int frame) {
-  char name[16];
-  std::snprintf(name, sizeof name, "%06d", frame);
-  return name;
-}
 
 std::map<std::uint16_t, long> histogram(const LabelImage& labels) {
   std::map<std::uint16_t, long> counts;
@@ -36,7 +31,7 @@ TEST(SimulateLabels, EveryFrameHasALabelImageOfThePeopleAtTheThermalResolution) 
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::set<std::uint16_t> seen_ids;
   for (int frame = 0; frame < 3; ++frame) {
-    const fs::path file = tmp / "out" / "frames" / frame_folder(frame) / "labels.png";
+    const fs::path file = tmp / "out" / "frames" / frame_folder_name(frame) / "labels.png";
     ASSERT_TRUE(fs::exists(file)) << file;
     const LabelImage labels = infer::read_label_png(file);
     EXPECT_EQ(labels.width_px, 640);
@@ -53,7 +48,7 @@ TEST(SimulateLabels, EveryFrameHasALabelImageOfThePeopleAtTheThermalResolution) 
   EXPECT_EQ(seen_ids, (std::set<std::uint16_t>{1, 2, 3}));
 
   // The independent reader sees the same values.
-  const fs::path first = tmp / "out" / "frames" / frame_folder(0) / "labels.png";
+  const fs::path first = tmp / "out" / "frames" / frame_folder_name(0) / "labels.png";
   const fs::path script = fs::path(RADAR4D_SOURCE_DIR) / "tests" / "infer" / "read_png16.py";
   const CommandResult py = run_command(std::string(RADAR4D_PYTHON) + " " + quote(script) + " " + quote(first) + " --histogram");
   ASSERT_EQ(py.exit_code, 0) << py.err;
@@ -74,7 +69,7 @@ TEST(SimulateLabels, TheImageFollowsTheScenesThermalResolution) {
   const CommandResult r = run_radar4d("simulate " + quote(tmp / "small.yaml") + " --out " + quote(tmp / "out"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (int frame = 0; frame < 2; ++frame) {
-    const LabelImage labels = infer::read_label_png(tmp / "out" / "frames" / frame_folder(frame) / "labels.png");
+    const LabelImage labels = infer::read_label_png(tmp / "out" / "frames" / frame_folder_name(frame) / "labels.png");
     EXPECT_EQ(labels.width_px, 320);
     EXPECT_EQ(labels.height_px, 200);
     const auto counts = histogram(labels);

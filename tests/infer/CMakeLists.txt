@@ -6,3 +6,5 @@ target_compile_definitions(test_radar_pcd PRIVATE ${PCL_DEFINITIONS})
 add_dependencies(test_radar_pcd radar4d)
 # labels.png as a file format, read back by our reader and an independent Python one.
 radar4d_add_test(test_label_png SOURCES test_label_png.cpp LIBS radar4d_infer opencv_core opencv_imgcodecs)
+# camera.png and thermal.png as file formats.
+radar4d_add_test(test_image_png SOURCES test_image_png.cpp LIBS radar4d_infer opencv_core opencv_imgcodecs)

@@ -13,3 +13,6 @@ radar4d_add_test(test_sim_people
 radar4d_add_test(test_sim_camera
   SOURCES camera/test_label_camera.cpp
   LIBS radar4d_sim)
+radar4d_add_test(test_sim_camera_images
+  SOURCES camera/test_camera_images.cpp
+  LIBS radar4d_sim)

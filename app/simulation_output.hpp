@@ -1,0 +1,30 @@
+// The raw sensor outputs of one simulated run, as `radar4d simulate` writes them (and the golden
+// harness, which pins the Embree ISA and the thread count): DIR/scene.yaml (the scene as
+// resolved) and per frame DIR/frames/<000000>/ radar.pcd, camera.png, thermal.png, labels.png
+// and frame.json.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace radar4d::app {
+
+struct SimulationRequest {
+  std::string scene;                   // the scene file
+  std::filesystem::path out;           // the output folder (created)
+  std::optional<int> frames;           // default: the scene's
+  std::optional<std::uint64_t> seed;   // default: the scene's
+  int threads = 0;                     // 0: all cores
+  bool ascii = false;                  // ASCII instead of binary PCD
+  std::string embree_isa;              // "" = the best this CPU has; "avx2" for goldens
+  bool progress = true;                // a progress bar (terminal) or log lines
+};
+
+// Reads and checks the scene before anything is written, then simulates and writes every
+// frame. Returns the exit code (0); InputError for bad input, UsageError when the output folder
+// cannot be made.
+int write_simulation(const SimulationRequest& request);
+
+}  // namespace radar4d::app
