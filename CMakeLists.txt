@@ -38,6 +38,8 @@ set(RADAR4D_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(infer)
+add_subdirectory(render)
+add_subdirectory(render/golden)
 add_subdirectory(app)
 add_subdirectory(assets/tools)
 

@@ -10,5 +10,7 @@ namespace radar4d::app {
 using Command = std::function<int()>;
 
 Command add_simulate_command(CLI::App& app);
+Command add_render_command(CLI::App& app);
+Command add_golden_command(CLI::App& app);
 
 }  // namespace radar4d::app

@@ -6,3 +6,8 @@
 # The benchmark is the peer, so it includes Embree itself (the product keeps it behind RayCaster).
 add_executable(radar4d_sim_bench sim_bench.cpp)
 target_link_libraries(radar4d_sim_bench PRIVATE radar4d_sim embree TBB::tbb)
+
+# Milliseconds per panel and per figure strip on a warm PanelRenderer, with an OpenCV-on-CPU peer
+# for the radar panel: build-bench/bench/radar4d_render_bench [SIMULATE_DIR [FRAME]].
+add_executable(radar4d_render_bench render_bench.cpp)
+target_link_libraries(radar4d_render_bench PRIVATE radar4d_render opencv_imgproc)

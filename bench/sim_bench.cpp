@@ -287,6 +287,7 @@ people:
     position_m: [24, 0.4, 0]
     heading_deg: 200
 )";
+constexpr int kCameraRepeats = 9;
 constexpr size_t kWalker = 1;  // index in people; its points carry instance kWalker + 1
 
 // ---------------------------------------------------------------------------------------------
@@ -615,6 +616,31 @@ int run(const Options& opt) {
                 when, thousands(a.hits_ours).c_str(), thousands(a.hits_peer).c_str(), a.hit_miss_mismatch,
                 a.distance_mismatch, a.max_dt, a.object_mismatch, a.ok() ? "AGREE" : "DISAGREE");
   }
+
+  // --- 3. Camera images: colour camera, thermal proxy and labels of one frame ----------------
+  const radar4d::sim::SimulatedFrame camera_frame = simulator.simulate(frame);
+  std::vector<double> color_ms, thermal_ms, labels_ms;
+  for (int r = 0; r < kCameraRepeats; ++r) {
+    auto t0 = Clock::now();
+    const auto color = simulator.camera_image(camera_frame);
+    color_ms.push_back(1e3 * seconds_since(t0));
+    t0 = Clock::now();
+    const auto thermal = simulator.thermal_image(camera_frame);
+    thermal_ms.push_back(1e3 * seconds_since(t0));
+    t0 = Clock::now();
+    const auto labels = simulator.thermal_labels(camera_frame);
+    labels_ms.push_back(1e3 * seconds_since(t0));
+    if (color.rgb.empty() || thermal.kelvin.empty() || labels.ids.empty()) std::printf(" ");  // keep the work
+  }
+  const auto& cameras = scene.sensors;
+  std::printf("\n3. Camera images of one frame (ray cast, one ray per pixel; labels 4x4 in person boxes), median of %d\n",
+              kCameraRepeats);
+  std::printf("   colour camera %dx%d                 %7.1f ms\n", cameras.camera.width_px, cameras.camera.height_px,
+              median(color_ms));
+  std::printf("   thermal proxy %dx%d                 %7.1f ms\n", cameras.thermal.width_px, cameras.thermal.height_px,
+              median(thermal_ms));
+  std::printf("   camera + thermal per frame              %7.1f ms   (labels.png adds %.1f ms)\n",
+              median(color_ms) + median(thermal_ms), median(labels_ms));
 
   std::printf("\nSummary: %.1f frames/s (target >= 100: %s); walker in %.1f %% of the frames' points; ray stage %.2f vs "
               "%.2f Mrays/s, %.1f %% of the plain loop (paired; target >= 70 %%: %s); agreement %s\n",

@@ -23,12 +23,15 @@ add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(infer)
 add_subdirectory(app)
+add_subdirectory(render)
+add_subdirectory(render/golden)
+add_subdirectory(golden)
 
 add_test(NAME architecture COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_architecture.sh ${RADAR4D_ROOT})
 
 # Every header compiles on its own (style.md rule 2): one translation unit per header.
 file(GLOB_RECURSE RADAR4D_HEADERS RELATIVE ${RADAR4D_ROOT}
-  ${RADAR4D_ROOT}/core/*.hpp ${RADAR4D_ROOT}/sim/*.hpp ${RADAR4D_ROOT}/infer/*.hpp ${RADAR4D_ROOT}/app/*.hpp)
+  ${RADAR4D_ROOT}/core/*.hpp ${RADAR4D_ROOT}/sim/*.hpp ${RADAR4D_ROOT}/infer/*.hpp ${RADAR4D_ROOT}/render/*.hpp ${RADAR4D_ROOT}/app/*.hpp)
 set(RADAR4D_HEADER_UNITS)
 foreach(header ${RADAR4D_HEADERS})
   string(MAKE_C_IDENTIFIER ${header} unit)
@@ -37,7 +40,7 @@ foreach(header ${RADAR4D_HEADERS})
   list(APPEND RADAR4D_HEADER_UNITS ${unit_file})
 endforeach()
 add_library(radar4d_header_check OBJECT ${RADAR4D_HEADER_UNITS})
-target_link_libraries(radar4d_header_check PRIVATE radar4d_sim radar4d_infer CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+target_link_libraries(radar4d_header_check PRIVATE radar4d_sim radar4d_infer radar4d_render CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
 
 # The committed meshes are exactly what the committed generator writes.
 add_test(NAME assets_regenerate_identically

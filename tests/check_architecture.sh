@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Module boundaries that the design fixes: infer/ never includes sim/; Embree, assimp and
+# Module boundaries that the design fixes: infer/ and render/ never include sim/; Embree, assimp and
 # OSMesa each live behind one file of the product; headers compile on their own.
 set -u
 root="$1"
@@ -9,6 +9,9 @@ fail() { echo "architecture: $*"; status=1; }
 
 hits=$(grep -rln '#include "sim/' infer 2>/dev/null)
 [ -z "$hits" ] || fail "infer/ includes sim/: $hits"
+# render/ draws what is on disk: it never includes the simulator either.
+hits=$(grep -rln '#include "sim/' render 2>/dev/null)
+[ -z "$hits" ] || fail "render/ includes sim/: $hits"
 
 only() {  # only <pattern> <allowed file>
   local found

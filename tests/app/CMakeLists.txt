@@ -17,3 +17,9 @@ add_dependencies(test_scene_library radar4d)
 
 radar4d_add_test(test_simulate_labels SOURCES test_simulate_labels.cpp LIBS radar4d_infer)
 add_dependencies(test_simulate_labels radar4d)
+
+radar4d_add_test(test_golden_cli SOURCES test_golden_cli.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_golden_cli radar4d)
+
+radar4d_add_test(test_simulate_images SOURCES test_simulate_images.cpp LIBS radar4d_infer nlohmann_json::nlohmann_json)
+add_dependencies(test_simulate_images radar4d)

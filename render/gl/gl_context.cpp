@@ -1,0 +1,7 @@
+#include "render/gl/gl_context.hpp"
+
+namespace radar4d::render {
+
+GlContext::~GlContext() = default;
+
+}  // namespace radar4d::render
