@@ -1,5 +1,8 @@
 #include "sim/world/world.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <string_view>
 #include <array>
 #include <map>
 
@@ -27,16 +30,24 @@ std::array<float, 3> table_color(const Material& material) {
   return table_material_color(material.name).value_or(kUnknownMaterialColor);
 }
 
-// One colour per mesh material name. A name the material table knows keeps the mesh's own
-// colour (the file says what the surface is and how it looks: the humanoid's skin, the mine's
-// rock). A name it does not know ("default", assimp's "DefaultMaterial") takes the scene's
-// material for the entry, and then its table colour too: the scene author's `material: ground`
+// A placeholder material name: what exporters and assimp write when a mesh has no material.
+bool is_placeholder_material(std::string_view name) {
+  std::string lower(name);
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return lower.empty() || lower == "default" || lower == "defaultmaterial" || lower == "none";
+}
+
+// One colour per mesh material name. A mesh material keeps the file's own colour (the file
+// says how the surface looks: the humanoid's skin, the mine's rock, a user's yellow paint).
+// A placeholder ("default", assimp's "DefaultMaterial") that the table does not know takes the
+// scene's material for the entry and its table colour: the scene author's `material: ground`
 // on a grey primitive plane should look like ground.
 std::vector<std::array<float, 3>> map_colors(const TriangleMesh& mesh, const MaterialTable& table, int fallback) {
   std::vector<std::array<float, 3>> colors(mesh.material_names.size());
   for (size_t i = 0; i < colors.size(); ++i) {
     const std::string& name = mesh.material_names[i];
-    if (!table.resolve_mesh_material(name)) {
+    const bool known = table.resolve_mesh_material(name).has_value();
+    if (!known && (is_placeholder_material(name) || i >= mesh.material_colors.size())) {
       colors[i] = table_color(table.at(fallback));
     } else if (i < mesh.material_colors.size()) {
       colors[i] = mesh.material_colors[i];

@@ -593,3 +593,35 @@ TEST(MaterialColors, PeopleKeepTheirMeshColoursADummyIsOrangeAndPrimitivesTakeTh
 
 }  // namespace
 }  // namespace radar4d::testing
+
+namespace radar4d::testing {
+namespace {
+
+// The centre pixel's colour of a 2 m plate 6 m ahead whose mesh material is `name` with the
+// file colour `kd`, placed with the scene material `scene_material`.
+std::array<std::uint8_t, 3> plate_colour(const std::string& name, const std::string& kd, const std::string& scene_material) {
+  TempDir dir;
+  write_text(dir / "plate.mtl", "newmtl " + name + "\nKd " + kd + "\n");
+  write_text(dir / "plate.obj", "mtllib plate.mtl\n" + plate_obj(2.0, 2.0, name));
+  const std::string world = "  - {mesh: plate.obj, material: " + scene_material + ", transform: {position_m: [6, 0, 1.5]}}\n";
+  const sim::Scene scene = load_test_scene(dir, camera_scene_yaml(Rig{}, world));
+  sim::Simulator simulator(scene);
+  const Rgb8Image image = simulator.camera_image(simulator.simulate(0));
+  const auto c = image.at(320, 256);
+  return {c[0], c[1], c[2]};
+}
+
+TEST(ColorImage, AUserMaterialKeepsItsFileColourAndAPlaceholderTakesTheScenesMaterial) {
+  // A custom name the material table does not know, with its own yellow: the file's colour.
+  const auto paint = plate_colour("yellow_paint", "0.9 0.8 0.05", "metal");
+  EXPECT_NEAR(paint[0], sim::encode_srgb(0.9f), 1);
+  EXPECT_NEAR(paint[2], sim::encode_srgb(0.05f), 1);
+  // The same colour under a placeholder name: the scene's `material: metal` decides the look.
+  const auto placeholder = plate_colour("default", "0.9 0.8 0.05", "metal");
+  const auto metal = *sim::table_material_color("metal");
+  EXPECT_NEAR(placeholder[0], sim::encode_srgb(metal[0]), 1);
+  EXPECT_NEAR(placeholder[2], sim::encode_srgb(metal[2]), 1);
+}
+
+}  // namespace
+}  // namespace radar4d::testing
