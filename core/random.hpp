@@ -22,6 +22,8 @@ enum class RandomStream : std::uint64_t {
   kThermalFixedPattern = 6,
   // The thermal detector's temporal noise (NETD), per frame and pixel.
   kThermalTemporal = 7,
+  // Particle volume clutter: detection, power, Doppler and noise per radar cell.
+  kParticleClutter = 8,
 };
 
 // The SplitMix64 finalizer (Steele, Lea, Flood 2014): a bijective 64-bit mixer with full

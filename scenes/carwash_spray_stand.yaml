@@ -1,5 +1,5 @@
-# Car wash hall in water spray, stationary rig at the entrance: a worker stands at 8 m
-# inside the spray, as in the paper's Fig. 1.
+# Car wash hall in water spray, stationary rig at the entrance: a worker stands at 8.5 m
+# behind the spray curtain of the wash lane (3-7 m), as in the paper's Fig. 1.
 version: 1
 name: carwash_spray_stand
 seed: 201
@@ -31,10 +31,10 @@ sensors:
     mount: {position_m: [0.5, -0.05, 1.45]}
 
 people:
-  - {model: humanoid, height_m: 1.78, action: stand, position_m: [8, 0.3, 0], heading_deg: 180}
+  - {model: humanoid, height_m: 1.78, action: stand, position_m: [8.5, 0.3, 0], heading_deg: 180}
 
 particles:
   - type: spray
-    box_m: {min: [5, -4, 0], max: [12, 4, 4]}
+    box_m: {min: [3, -4, 0], max: [7, 4, 4]}
     density: 1.0
     velocity_mps: [0, 0, -3]

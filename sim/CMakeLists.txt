@@ -10,6 +10,7 @@ add_library(radar4d_sim
   radar/radar_params.cpp
   radar/ray_grid.cpp
   radar/radar_model.cpp
+  radar/particle_radar.cpp
   geometry/mesh_loader.cpp
   geometry/ray_caster.cpp
   people/skinning.cpp

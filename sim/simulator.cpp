@@ -44,7 +44,8 @@ Simulator::Simulator(const Scene& scene, const SimulatorOptions& options)
       seed_(options.seed.value_or(scene.seed)),
       world_(scene, options.caster),
       model_(scene.sensors.radar.params),
-      calibration_(calibration_of(scene.sensors)) {}
+      calibration_(calibration_of(scene.sensors)),
+      beam_centres_(beam_centres(scene.sensors.radar.params)) {}
 
 EgoState Simulator::ego_state(double t_s) const {
   const PoseSample pose = scene_.ego.at(t_s);
@@ -73,13 +74,13 @@ LabelImage Simulator::thermal_labels(const SimulatedFrame& frame) const {
 
 Rgb8Image Simulator::camera_image(const SimulatedFrame& frame) const {
   check_posed_for(frame, "camera_image");
-  return render_color_image(world_, calibration_.camera, frame.ego.world_from_body);
+  return render_color_image(world_, calibration_.camera, frame.ego.world_from_body, {}, scene_.particles);
 }
 
 TemperatureImage Simulator::thermal_image(const SimulatedFrame& frame) const {
   check_posed_for(frame, "thermal_image");
   return render_thermal_image(world_, calibration_.thermal, frame.ego.world_from_body, scene_.ambient_c, seed_,
-                              static_cast<std::uint64_t>(frame.radar.frame_index));
+                              static_cast<std::uint64_t>(frame.radar.frame_index), {}, scene_.particles);
 }
 
 SimulatedFrame Simulator::simulate(int frame) {
@@ -133,6 +134,8 @@ SimulatedFrame Simulator::simulate(int frame) {
   start = clock::now();
   std::vector<std::optional<Echo>> echoes(rays_.size());
   const Eigen::Vector3d sensor_velocity = out.radar_velocity_mps;
+  const std::vector<ParticleVolume>& volumes = scene_.particles;
+  const Eigen::Vector3d origin_d = out.world_from_radar.translation();
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, rays_.size(), kEchoBlock),
       [&](const tbb::blocked_range<size_t>& range) {
@@ -144,8 +147,11 @@ SimulatedFrame Simulator::simulate(int frame) {
           const double cos_incidence = std::abs(static_cast<double>(hit.normal.dot(rays_[i].direction)));
           const double radial = (surface.velocity_mps - sensor_velocity).dot(d);
           const RadarRay& ray = radar_rays[i];
+          // Step 6: two-way attenuation along the path through particle volumes up to the hit.
+          const double attenuation_db = volumes.empty() ? 0.0 : two_way_attenuation_db(volumes, origin_d, d, hit.t_m);
           echoes[i] = model_.echo(ray.direction, ray.azimuth_rad, ray.elevation_rad, ray.solid_angle_sr, hit.t_m,
-                                  cos_incidence, *surface.material, radial, surface.label, surface.instance);
+                                  cos_incidence, *surface.material, radial, surface.label, surface.instance,
+                                  attenuation_db);
         }
       },
       tbb::simple_partitioner());
@@ -154,7 +160,27 @@ SimulatedFrame Simulator::simulate(int frame) {
   for (const auto& e : echoes) {
     if (e) valid.push_back(*e);
   }
-  out.radar.points = model_.detect(valid, seed_, static_cast<std::uint64_t>(frame), &out.detection);
+  std::vector<KeyedPoint> clutter;
+  if (!volumes.empty()) {
+    // Volume clutter only in front of the first surface (static world or person) along each
+    // beam's centre: one ray per beam.
+    const auto clutter_start = clock::now();
+    std::vector<Ray> beam_rays(beam_centres_.size());
+    for (size_t k = 0; k < beam_rays.size(); ++k) {
+      beam_rays[k] = Ray{origin, world_from_radar_rotation * beam_centres_[k].direction.cast<float>(), 1e-3f,
+                         static_cast<float>(params.range_max_m)};
+    }
+    std::vector<RayHit> beam_hits(beam_rays.size());
+    world_.caster().intersect(beam_rays, beam_hits);
+    std::vector<double> clear_range(beam_rays.size(), params.range_max_m);
+    for (size_t k = 0; k < beam_hits.size(); ++k) {
+      if (beam_hits[k].hit()) clear_range[k] = beam_hits[k].t_m;
+    }
+    clutter = volume_clutter(model_, volumes, out.world_from_radar, sensor_velocity, beam_centres_, clear_range, seed_,
+                             static_cast<std::uint64_t>(frame), &out.clutter);
+    out.timings.particles_s = seconds_since(clutter_start);
+  }
+  out.radar.points = model_.detect(valid, seed_, static_cast<std::uint64_t>(frame), &out.detection, clutter);
   out.timings.radar_s = seconds_since(start);
 
   out.rays = rays_.size();

@@ -12,6 +12,7 @@
 #include "core/label_image.hpp"
 #include "core/radar_point.hpp"
 #include "sim/geometry/ray_caster.hpp"
+#include "sim/radar/particle_radar.hpp"
 #include "sim/radar/radar_model.hpp"
 #include "sim/scene/scene.hpp"
 #include "sim/world/world.hpp"
@@ -23,6 +24,7 @@ struct StageTimings {
   double rays_s = 0;    // ray generation
   double cast_s = 0;    // Embree
   double radar_s = 0;   // echoes, cells, detection
+  double particles_s = 0;  // volume clutter: beam-centre occlusion rays and clutter cells (within radar_s)
 };
 
 struct SimulatedFrame {
@@ -31,6 +33,7 @@ struct SimulatedFrame {
   Eigen::Isometry3d world_from_radar = Eigen::Isometry3d::Identity();
   Eigen::Vector3d radar_velocity_mps = Eigen::Vector3d::Zero();  // world frame, includes ω × lever arm
   DetectionStats detection;
+  VolumeClutterStats clutter;
   size_t rays = 0;
   size_t hits = 0;
   StageTimings timings;
@@ -75,6 +78,7 @@ class Simulator {
   SensorCalibration calibration_;
   std::vector<Ray> rays_;
   std::vector<RayHit> hits_;
+  std::vector<BeamCentre> beam_centres_;  // for volume clutter
   std::optional<double> posed_time_s_;  // the time the world was last posed at by simulate()
 
   // std::logic_error naming `what` unless `frame` is the frame the world is posed for.

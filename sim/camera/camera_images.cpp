@@ -20,6 +20,7 @@
 #include "sim/camera/label_camera.hpp"
 #include "sim/camera/lwir_band.hpp"
 #include "sim/camera/ray_batches.hpp"
+#include "sim/particles/particle_media.hpp"
 
 namespace radar4d::sim {
 namespace {
@@ -156,6 +157,34 @@ double surface_temperature_k(const Material& material, double ambient_k) {
   return material.temperature_c ? *material.temperature_c + kZeroCelsiusK : ambient_k + material.ambient_offset_k;
 }
 
+// One particle volume's share of a pixel ray: where the ray enters it and its transmittance.
+struct ParticleSegment {
+  double t_enter_m = 0.0;
+  double transmittance = 1.0;
+  size_t volume = 0;
+};
+
+// The volumes `ray` crosses before `t_end_m` (its hit, +inf on a miss), nearest first (ties by
+// scene order), with T = exp(−β·density·d); β from `extinction_per_m` of the volume's type.
+// `segments` is the caller's scratch (reused per thread, so a pixel allocates nothing).
+template <class Extinction>
+void particle_segments(std::span<const ParticleVolume> particles, const Ray& ray, double t_end_m,
+                       Extinction extinction_per_m, std::vector<ParticleSegment>& segments) {
+  segments.clear();
+  const Eigen::Vector3d origin = ray.origin_m.cast<double>(), direction = ray.direction.cast<double>();
+  for (size_t i = 0; i < particles.size(); ++i) {
+    const ParticleVolume& volume = particles[i];
+    const PathInterval path = path_inside_box(origin, direction, volume.box_min_m, volume.box_max_m,
+                                              static_cast<double>(ray.t_min_m), t_end_m);
+    const double d = path.length_m();
+    if (!(d > 0.0) || !(volume.density > 0.0)) continue;
+    segments.push_back({path.t_enter_m, std::exp(-extinction_per_m(volume) * volume.density * d), i});
+  }
+  std::sort(segments.begin(), segments.end(), [](const ParticleSegment& a, const ParticleSegment& b) {
+    return a.t_enter_m != b.t_enter_m ? a.t_enter_m < b.t_enter_m : a.volume < b.volume;
+  });
+}
+
 }  // namespace
 
 std::array<float, 3> sky_color(const Eigen::Vector3f& direction_world) {
@@ -188,7 +217,8 @@ double apparent_temperature_k(double surface_k, double emissivity, double reflec
 }
 
 Rgb8Image render_color_image(const World& world, const CameraCalibration& camera,
-                             const Eigen::Isometry3d& world_from_body, const ColorCameraOptions& options) {
+                             const Eigen::Isometry3d& world_from_body, const ColorCameraOptions& options,
+                             std::span<const ParticleVolume> particles) {
   const PinholeIntrinsics& k = camera.intrinsics;
   check_camera(k, "color camera");
   const Eigen::Isometry3d world_from_optical = world_from_body * camera.body_from_optical();
@@ -209,9 +239,18 @@ Rgb8Image render_color_image(const World& world, const CameraCalibration& camera
         } else {
           color = sky_color(ray[0].direction);
         }
-        // Hook for particles (radar-model.md, "Particles", a later issue): blend `color` toward
-        // the medium's colour with transmittance exp(−β·d), d the path length of ray[0] inside
-        // each particle volume up to hit[0].t_m (to the volume's far side on a miss).
+        // Particles: composite the volumes along ray[0] over `color`, farthest first.
+        if (!particles.empty()) {
+          thread_local std::vector<ParticleSegment> segments;
+          particle_segments(
+              particles, ray[0], static_cast<double>(hit[0].t_m),
+              [](const ParticleVolume& v) { return particle_medium(v.type).visible_extinction_per_m; }, segments);
+          for (auto s = segments.rbegin(); s != segments.rend(); ++s) {
+            const std::array<float, 3> medium = particle_medium(particles[s->volume].type).color;
+            const auto t = static_cast<float>(s->transmittance);
+            for (int c = 0; c < 3; ++c) color[c] = t * color[c] + (1.0f - t) * medium[c];
+          }
+        }
         image.rgb[3 * pixel] = encode_srgb(color[0]);
         image.rgb[3 * pixel + 1] = encode_srgb(color[1]);
         image.rgb[3 * pixel + 2] = encode_srgb(color[2]);
@@ -221,7 +260,8 @@ Rgb8Image render_color_image(const World& world, const CameraCalibration& camera
 
 TemperatureImage render_thermal_image(const World& world, const CameraCalibration& camera,
                                       const Eigen::Isometry3d& world_from_body, double ambient_c, std::uint64_t seed,
-                                      std::uint64_t frame, const ThermalOptions& options) {
+                                      std::uint64_t frame, const ThermalOptions& options,
+                                      std::span<const ParticleVolume> particles) {
   const PinholeIntrinsics& k = camera.intrinsics;
   check_camera(k, "thermal camera");
   const Eigen::Isometry3d world_from_optical = world_from_body * camera.body_from_optical();
@@ -230,6 +270,11 @@ TemperatureImage render_thermal_image(const World& world, const CameraCalibratio
   const double ambient_k = ambient_c + kZeroCelsiusK;
   const double reflected_radiance = lwir_band_radiance(ambient_k);
   const double sky_radiance = lwir_band_radiance(ambient_k + options.sky_offset_k);
+  // Each particle volume emits as a blackbody at ambient + its type's temperature offset.
+  std::vector<double> medium_radiance;
+  for (const ParticleVolume& volume : particles) {
+    medium_radiance.push_back(lwir_band_radiance(ambient_k + particle_medium(volume.type).temperature_offset_k));
+  }
 
   // Steps 1–3: the band radiance each pixel's ray brings back.
   std::vector<double> radiance(pixel_count);
@@ -250,8 +295,17 @@ TemperatureImage render_thermal_image(const World& world, const CameraCalibratio
           l = emissivity * lwir_band_radiance(surface_temperature_k(material, ambient_k)) +
               (1.0 - emissivity) * reflected_radiance;
         }
-        // Hook for particles (radar-model.md, "Particles", a later issue): blend `l` toward the
-        // medium's radiance B(T_medium) with its LWIR transmittance exp(−β·d) along ray[0] here.
+        // Particles: composite the volumes' own emission B(T_medium) over `l`, farthest first.
+        if (!particles.empty()) {
+          thread_local std::vector<ParticleSegment> segments;
+          particle_segments(
+              particles, ray[0], static_cast<double>(hit[0].t_m),
+              [](const ParticleVolume& v) { return particle_medium(v.type).thermal_extinction_per_m; }, segments);
+          for (auto s = segments.rbegin(); s != segments.rend(); ++s) {
+            const double medium = medium_radiance[s->volume];
+            l = s->transmittance * l + (1.0 - s->transmittance) * medium;
+          }
+        }
         radiance[pixel] = l;
       });
 

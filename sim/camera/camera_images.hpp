@@ -29,15 +29,27 @@
 //     non-uniformity correction is calibrated at: T_out = T_amb + g·(T − T_amb) + offset + noise
 //     (a gain on absolute kelvin would make 0.5 % into 1.5 K of fixed pattern, 30× the NETD,
 //     which no calibrated camera shows).
-// Particles do not yet attenuate either image; the hook is marked in camera_images.cpp.
+// Particles (radar-model.md, "Particles"; constants in sim/particles/particle_media.hpp): along
+// each pixel ray, d_i = the path inside volume i up to the hit (to the volume's far side on a
+// miss), transmittance T_i = exp(−β·density_i·d_i) with β the type's visible (color) or LWIR
+// (thermal) extinction. The volumes are composited front to back in order of where the ray
+// enters them (nearest in front): the background c is seen through all of them, c ← T_i·c +
+// (1 − T_i)·m_i applied from the farthest volume to the nearest, m_i the medium's linear RGB
+// (color, before the sRGB encoding) or the band radiance B(T_ambient + temperature_offset_k)
+// (thermal, on the radiance before the blur and detector noise; the medium emits as a
+// blackbody in proportion to what it absorbs). Overlapping boxes are treated as if they lay one
+// behind the other in entry order (exact for disjoint boxes and for one box). Labels
+// (label_camera) are unaffected: particles do not occlude a person.
 #pragma once
 
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <span>
 
 #include "core/calibration.hpp"
 #include "core/image.hpp"
+#include "sim/scene/scene.hpp"
 #include "sim/world/world.hpp"
 
 namespace radar4d::sim {
@@ -78,14 +90,17 @@ std::uint8_t encode_srgb(float linear);
 // surroundings at `reflected_k`: B⁻¹(ε·B(T) + (1 − ε)·B(T_reflected)).
 double apparent_temperature_k(double surface_k, double emissivity, double reflected_k);
 
-// The color camera's image of the world as last posed, `camera` on a body at `world_from_body`.
+// The color camera's image of the world as last posed, `camera` on a body at `world_from_body`,
+// seen through the particle volumes `particles` (none by default).
 Rgb8Image render_color_image(const World& world, const CameraCalibration& camera,
-                             const Eigen::Isometry3d& world_from_body, const ColorCameraOptions& options = {});
+                             const Eigen::Isometry3d& world_from_body, const ColorCameraOptions& options = {},
+                             std::span<const ParticleVolume> particles = {});
 
 // The thermal camera's apparent-temperature image (kelvin) of the world as last posed, for a
-// scene at `ambient_c`; `seed` and `frame` seed the detector noise.
+// scene at `ambient_c`; `seed` and `frame` seed the detector noise; seen through `particles`.
 TemperatureImage render_thermal_image(const World& world, const CameraCalibration& camera,
                                       const Eigen::Isometry3d& world_from_body, double ambient_c, std::uint64_t seed,
-                                      std::uint64_t frame, const ThermalOptions& options = {});
+                                      std::uint64_t frame, const ThermalOptions& options = {},
+                                      std::span<const ParticleVolume> particles = {});
 
 }  // namespace radar4d::sim

@@ -21,7 +21,7 @@ struct PointWithKey {
   RadarPoint point;
 };
 
-RadarPoint make_point(double range_m, double az_rad, double el_rad, double doppler_mps, double snr_db,
+RadarPoint form_point(double range_m, double az_rad, double el_rad, double doppler_mps, double snr_db,
                       const RadarParams& params, std::uint16_t label, std::uint16_t instance) {
   RadarPoint p;
   const double c = std::cos(el_rad);
@@ -71,6 +71,25 @@ std::uint64_t RadarModel::cell_key(std::uint64_t beam, std::uint64_t range_cell)
   return beam * static_cast<std::uint64_t>(range_cells_) + range_cell;
 }
 
+RadarModel::Measurement RadarModel::measure(Measurement truth, double snr_linear, const CounterRng& rng,
+                                            std::uint64_t key, std::uint64_t first_draw) const {
+  Measurement m = truth;
+  if (params_.measurement_noise) {
+    const double scale = 1.0 / std::sqrt(2.0 * snr_linear);
+    m.range_m += rng.normal(key, first_draw) * std::max(params_.range_noise_floor_m, params_.range_bin_m * scale);
+    m.azimuth_rad += rng.normal(key, first_draw + 1) *
+                     deg_to_rad(std::max(params_.az_noise_floor_deg, params_.az_resolution_deg * scale));
+    m.elevation_rad += rng.normal(key, first_draw + 2) *
+                       deg_to_rad(std::max(params_.el_noise_floor_deg, params_.el_resolution_deg * scale));
+    m.doppler_mps += rng.normal(key, first_draw + 3) * std::max(params_.doppler_noise_floor_mps, params_.doppler_bin_mps * scale);
+  }
+  m.range_m = std::clamp(m.range_m, params_.range_min_m, params_.range_max_m);
+  m.azimuth_rad = std::clamp(m.azimuth_rad, -half_az_rad_, half_az_rad_);
+  m.elevation_rad = std::clamp(m.elevation_rad, -half_el_rad_, half_el_rad_);
+  m.doppler_mps = wrap_doppler(m.doppler_mps);
+  return m;
+}
+
 double RadarModel::wrap_doppler(double doppler_mps) const {
   const double span = 2.0 * params_.doppler_max_mps;
   double wrapped = doppler_mps - span * std::floor((doppler_mps + params_.doppler_max_mps) / span);
@@ -81,11 +100,12 @@ double RadarModel::wrap_doppler(double doppler_mps) const {
 std::optional<Echo> RadarModel::echo(const Eigen::Vector3f& direction, float azimuth_rad, float elevation_rad,
                                      float solid_angle_sr, double range_m, double cos_incidence,
                                      const Material& material, double radial_velocity_mps, std::uint16_t label,
-                                     std::uint16_t instance) const {
+                                     std::uint16_t instance, double attenuation_db) const {
   if (!(range_m >= params_.range_min_m && range_m < params_.range_max_m)) return std::nullopt;
   const double sigma = backscatter_m2(material, range_m, solid_angle_sr, cos_incidence);
   const double r_ratio = 10.0 / range_m;
-  const double power = sigma * r_ratio * r_ratio * r_ratio * r_ratio;
+  double power = sigma * r_ratio * r_ratio * r_ratio * r_ratio;
+  if (attenuation_db != 0.0) power *= std::pow(10.0, -attenuation_db / 10.0);
   if (!(power > 0.0)) return std::nullopt;
   Echo e;
   const int az_cell = std::clamp(static_cast<int>(std::floor((azimuth_rad + half_az_rad_) / az_bin_rad_)), 0, az_cells_ - 1);
@@ -102,8 +122,13 @@ std::optional<Echo> RadarModel::echo(const Eigen::Vector3f& direction, float azi
   return e;
 }
 
+RadarPoint RadarModel::make_point(double range_m, double azimuth_rad, double elevation_rad, double doppler_mps,
+                                  double snr_db, std::uint16_t label, std::uint16_t instance) const {
+  return form_point(range_m, azimuth_rad, elevation_rad, doppler_mps, snr_db, params_, label, instance);
+}
+
 std::vector<RadarPoint> RadarModel::detect(const std::vector<Echo>& echoes, std::uint64_t seed, std::uint64_t frame,
-                                           DetectionStats* stats_out) const {
+                                           DetectionStats* stats_out, const std::vector<KeyedPoint>& extra) const {
   const CounterRng speckle(seed, frame, RandomStream::kSpeckle);
   const CounterRng noise(seed, frame, RandomStream::kMeasurementNoise);
   const int beams = az_cells_ * el_cells_;
@@ -121,7 +146,6 @@ std::vector<RadarPoint> RadarModel::detect(const std::vector<Echo>& echoes, std:
   const int chunks = (beams + kBeamsPerChunk - 1) / kBeamsPerChunk;
   std::vector<std::vector<PointWithKey>> chunk_points(static_cast<size_t>(chunks));
   std::vector<DetectionStats> chunk_stats(static_cast<size_t>(chunks));
-  const double two = 2.0;
 
   tbb::parallel_for(tbb::blocked_range<int>(0, chunks, 1), [&](const tbb::blocked_range<int>& range) {
     struct Cell {
@@ -224,20 +248,13 @@ std::vector<RadarPoint> RadarModel::detect(const std::vector<Echo>& echoes, std:
           double el = std::asin(std::clamp(d.z(), -1.0, 1.0));
           double doppler = doppler_sum / doppler_weight;
           const std::uint64_t key = cell_key(beam, cell.range_cell);
-          if (params_.measurement_noise) {
-            // σ = max(floor, resolution / √(2·SNR)) per measured quantity.
-            const double scale = 1.0 / std::sqrt(two * snr_linear);
-            range_m += noise.normal(key, 0) * std::max(params_.range_noise_floor_m, params_.range_bin_m * scale);
-            az += noise.normal(key, 1) * deg_to_rad(std::max(params_.az_noise_floor_deg, params_.az_resolution_deg * scale));
-            el += noise.normal(key, 2) * deg_to_rad(std::max(params_.el_noise_floor_deg, params_.el_resolution_deg * scale));
-            doppler += noise.normal(key, 3) * std::max(params_.doppler_noise_floor_mps, params_.doppler_bin_mps * scale);
-          }
-          range_m = std::clamp(range_m, params_.range_min_m, params_.range_max_m);
-          az = std::clamp(az, -half_az_rad_, half_az_rad_);
-          el = std::clamp(el, -half_el_rad_, half_el_rad_);
-          doppler = wrap_doppler(doppler);
+          const Measurement measured = measure({range_m, az, el, doppler}, snr_linear, noise, key, 0);
+          range_m = measured.range_m;
+          az = measured.azimuth_rad;
+          el = measured.elevation_rad;
+          doppler = measured.doppler_mps;
           out.push_back({key, 0,
-                         make_point(range_m, az, el, doppler, snr_db, params_, static_cast<std::uint16_t>(owner >> 16),
+                         form_point(range_m, az, el, doppler, snr_db, params_, static_cast<std::uint16_t>(owner >> 16),
                                     static_cast<std::uint16_t>(owner & 0xFFFF))});
           ++st.peaks;
         }
@@ -275,10 +292,16 @@ std::vector<RadarPoint> RadarModel::detect(const std::vector<Echo>& echoes, std:
       const double doppler = -params_.doppler_max_mps + alarm.uniform(k, 6) * 2.0 * params_.doppler_max_mps;
       const double snr_db = 10.0 * std::log10(threshold + alarm.exponential(k, 7));
       const std::uint64_t key = cell_key(ec * static_cast<std::uint64_t>(az_cells_) + ac, rc);
-      points.push_back({key, 1 + k, make_point(range_m, az, el, wrap_doppler(doppler), snr_db, params_, 0, 0)});
+      points.push_back({key, 1 + k, form_point(range_m, az, el, wrap_doppler(doppler), snr_db, params_, 0, 0)});
     }
     stats.false_alarms = count;
   }
+
+  // Particle clutter: after targets and false alarms in a shared cell.
+  for (size_t k = 0; k < extra.size(); ++k) {
+    points.push_back({extra[k].cell_key, (std::uint64_t{1} << 40) + k, extra[k].point});
+  }
+  stats.clutter = extra.size();
 
   if (points.size() > static_cast<size_t>(params_.max_points)) {
     // Keep the highest SNR; ties broken by cell and sequence so the cut is deterministic.

@@ -46,7 +46,7 @@ double horizontal_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 TEST(SceneLibrary, CoversThePapersConditions) {
   const auto files = library_scenes();
   EXPECT_GE(files.size(), 16u);
-  std::set<std::string> environments, motions, actions;
+  std::set<std::string> environments, motions, actions, visibilities;
   bool dummy = false, lying = false, far = false, group = false;
   const std::string readme = read_bytes(kScenes / "README.md");
   for (const auto& file : files) {
@@ -55,6 +55,7 @@ TEST(SceneLibrary, CoversThePapersConditions) {
     const sim::Scene scene = sim::load_scene(file.string());
     if (scene.tags.count("environment")) environments.insert(scene.tags.at("environment"));
     if (scene.tags.count("motion")) motions.insert(scene.tags.at("motion"));
+    if (scene.tags.count("visibility")) visibilities.insert(scene.tags.at("visibility"));
     const Eigen::Vector3d ego = scene.ego.at(0.0).position_m;
     group = group || scene.people.size() >= 3;
     for (const auto& person : scene.people) {
@@ -70,10 +71,32 @@ TEST(SceneLibrary, CoversThePapersConditions) {
   for (const char* e : {"mine", "carwash", "tent", "forest"}) EXPECT_TRUE(environments.count(e)) << e;
   for (const char* m : {"stationary", "ego-motion"}) EXPECT_TRUE(motions.count(m)) << m;
   for (const char* a : {"stand", "walk", "run", "crouch", "climb"}) EXPECT_TRUE(actions.count(a)) << a;
+  for (const char* v : {"clear", "dust", "mist", "smoke", "spray"}) EXPECT_TRUE(visibilities.count(v)) << v;
   EXPECT_TRUE(dummy) << "no scene has a dummy";
   EXPECT_TRUE(lying) << "no scene has a person lying down";
   EXPECT_TRUE(far) << "no scene has a person 30-40 m away";
   EXPECT_TRUE(group) << "no scene has a group of 3 or more";
+}
+
+// Each X_clear.yaml is X.yaml without its particles: same seed, people and rig, visibility clear.
+TEST(SceneLibrary, EachClearReferenceIsItsParticleSceneWithoutTheParticles) {
+  int references = 0;
+  for (const auto& file : library_scenes()) {
+    const std::string stem = file.stem().string();
+    if (stem.size() < 6 || stem.substr(stem.size() - 6) != "_clear") continue;
+    ++references;
+    const fs::path sibling = file.parent_path() / (stem.substr(0, stem.size() - 6) + ".yaml");
+    ASSERT_TRUE(fs::is_regular_file(sibling)) << file.filename() << " has no particle scene " << sibling.filename();
+    const sim::Scene clear = sim::load_scene(file.string()), foggy = sim::load_scene(sibling.string());
+    EXPECT_TRUE(clear.particles.empty()) << file.filename();
+    EXPECT_FALSE(foggy.particles.empty()) << sibling.filename();
+    EXPECT_EQ(clear.tags.at("visibility"), "clear") << file.filename();
+    EXPECT_NE(foggy.tags.at("visibility"), "clear") << sibling.filename();
+    EXPECT_EQ(clear.seed, foggy.seed) << file.filename();
+    EXPECT_EQ(clear.people.size(), foggy.people.size()) << file.filename();
+    EXPECT_EQ(clear.world.size(), foggy.world.size()) << file.filename();
+  }
+  EXPECT_GE(references, 4);
 }
 
 }  // namespace
