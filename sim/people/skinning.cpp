@@ -30,18 +30,6 @@ Eigen::Quaternionf slerp_keys(const std::vector<double>& times, const std::vecto
   return values[k].slerp(f, values[k + 1]).normalized();
 }
 
-struct Decomposed {
-  Eigen::Vector3f translation;
-  Eigen::Quaternionf rotation;
-  Eigen::Vector3f scale;
-};
-
-Decomposed decompose(const Eigen::Affine3f& m) {
-  Eigen::Matrix3f rotation, scaling;
-  m.computeRotationScaling(&rotation, &scaling);
-  return {m.translation(), Eigen::Quaternionf(rotation).normalized(), scaling.diagonal()};
-}
-
 Eigen::Affine3f compose(const Eigen::Vector3f& t, const Eigen::Quaternionf& r, const Eigen::Vector3f& s) {
   Eigen::Affine3f m = Eigen::Affine3f::Identity();
   m.translate(t);
@@ -54,7 +42,13 @@ Eigen::Affine3f compose(const Eigen::Vector3f& t, const Eigen::Quaternionf& r, c
 
 Skinner::Skinner(const AnimatedMesh& mesh, double keyframe_rate_hz) : mesh_(mesh), keyframe_rate_hz_(keyframe_rate_hz) {
   rest_locals_.reserve(mesh.nodes.size());
-  for (const SkeletonNode& node : mesh.nodes) rest_locals_.push_back(node.rest_local);
+  rest_parts_.reserve(mesh.nodes.size());
+  for (const SkeletonNode& node : mesh.nodes) {
+    rest_locals_.push_back(node.rest_local);
+    Eigen::Matrix3f rotation, scaling;
+    node.rest_local.computeRotationScaling(&rotation, &scaling);
+    rest_parts_.push_back({node.rest_local.translation(), Eigen::Quaternionf(rotation).normalized(), scaling.diagonal()});
+  }
 }
 
 std::optional<Motion> Skinner::find_motion(const std::string& action) const {
@@ -102,7 +96,7 @@ std::vector<Eigen::Affine3f> Skinner::node_locals(const Motion& motion, double t
   const SkeletalClip& clip = mesh_.clips[static_cast<size_t>(motion.index)];
   const double t = loop_time(motion, t_s);
   for (const NodeChannel& channel : clip.channels) {
-    const Decomposed rest = decompose(rest_locals_[static_cast<size_t>(channel.node)]);
+    const RestParts& rest = rest_parts_[static_cast<size_t>(channel.node)];
     const Eigen::Vector3f translation =
         channel.positions.empty() ? rest.translation : lerp_keys(channel.position_times_s, channel.positions, t);
     const Eigen::Quaternionf rotation =

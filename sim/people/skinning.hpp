@@ -56,9 +56,17 @@ class Skinner {
   double loop_time(const Motion& motion, double t_s) const;
   void keyframe_pose(const Motion& motion, double t_s, std::span<Eigen::Vector3f> positions) const;
 
+  // A node's rest transform split into the parts a channel may replace.
+  struct RestParts {
+    Eigen::Vector3f translation;
+    Eigen::Quaternionf rotation;
+    Eigen::Vector3f scale;
+  };
+
   const AnimatedMesh& mesh_;
   double keyframe_rate_hz_;
   std::vector<Eigen::Affine3f> rest_locals_;
+  std::vector<RestParts> rest_parts_;  // decomposed once: the decomposition is an SVD
 };
 
 }  // namespace radar4d::sim
