@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <system_error>
 
@@ -16,6 +15,7 @@
 #include "core/error.hpp"
 #include "infer/io/image_png.hpp"
 #include "infer/io/label_png.hpp"
+#include "infer/io/png_codec.hpp"
 #include "infer/io/radar_pcd.hpp"
 
 namespace radar4d::render {
@@ -314,12 +314,9 @@ FrameData read_frame(const fs::path& dir, int frame) {
   const fs::path mask_png = data.folder / "mask_pred.png";
   if (fs::exists(mask_png, ec)) {
     // 8-bit single-channel, person 255 (written by inference; any size, e.g. the 128×128 EA mask).
-    const cv::Mat mask = cv::imread(mask_png.string(), cv::IMREAD_UNCHANGED);
-    if (mask.empty()) throw InputError(mask_png.string(), 0, "not a readable PNG image");
-    if (mask.type() != CV_8UC1) {
-      throw InputError(mask_png.string(), 0, "expected an 8-bit single-channel mask (person 255, background 0)");
-    }
-    data.mask_pred = cv::Mat1b(mask);
+    const infer::Gray8Pixels mask = infer::read_gray8_png(mask_png, "mask (person 255, background 0)");
+    data.mask_pred = cv::Mat1b(mask.height_px, mask.width_px);
+    std::copy(mask.samples.begin(), mask.samples.end(), data.mask_pred->begin());
   }
   return data;
 }

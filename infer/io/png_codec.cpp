@@ -181,6 +181,20 @@ Gray16Pixels read_gray16_png(const fs::path& file, std::string_view what) {
   return out;
 }
 
+Gray8Pixels read_gray8_png(const fs::path& file, std::string_view what) {
+  const Expected expected{8, kPngGray, CV_8UC1, "8-bit single-channel", "8-bit single-channel (grayscale)", what};
+  const cv::Mat image = read_checked(file, expected);
+  Gray8Pixels out;
+  out.width_px = image.cols;
+  out.height_px = image.rows;
+  out.samples.resize(static_cast<size_t>(image.cols) * static_cast<size_t>(image.rows));
+  for (int v = 0; v < image.rows; ++v) {
+    const auto* row = image.ptr<std::uint8_t>(v);
+    std::copy(row, row + image.cols, out.samples.begin() + static_cast<std::ptrdiff_t>(v) * image.cols);
+  }
+  return out;
+}
+
 void write_rgb8_png_pixels(const fs::path& file, const Rgb8Image& rgb) {
   check_size(file, rgb.width_px, rgb.height_px, rgb.rgb.size(), 3, "color image");
   // OpenCV stores colour as B, G, R.

@@ -20,6 +20,12 @@ struct Gray16Pixels {
   std::vector<std::uint16_t> samples;  // row-major
 };
 
+struct Gray8Pixels {
+  int width_px = 0;
+  int height_px = 0;
+  std::vector<std::uint8_t> samples;  // row-major
+};
+
 // zlib levels, pinned so the bytes do not follow OpenCV's default. Mostly flat images (labels,
 // colour) shrink well at the default; sensor noise does not compress, so noisy images take the
 // fast level (a 640×512 thermal image: 307 kB in 11 ms at level 1, 302 kB in 52 ms at 6).
@@ -41,6 +47,9 @@ Gray16Pixels read_gray16_png(const std::filesystem::path& file, std::string_view
 // sees the bytes, because libpng prints its own complaint on stderr on top of our error.
 // InputError naming `file`.
 void check_png_structure(const std::filesystem::path& file, std::span<const unsigned char> bytes);
+
+// InputError as read_gray16_png's when the file is not an 8-bit single-channel PNG (masks).
+Gray8Pixels read_gray8_png(const std::filesystem::path& file, std::string_view what);
 
 // An 8-bit RGB PNG, written atomically; std::invalid_argument as above.
 void write_rgb8_png_pixels(const std::filesystem::path& file, const Rgb8Image& image);
