@@ -11,3 +11,12 @@ target_link_libraries(radar4d_sim_bench PRIVATE radar4d_sim embree TBB::tbb)
 # for the radar panel: build-bench/bench/radar4d_render_bench [SIMULATE_DIR [FRAME]].
 add_executable(radar4d_render_bench render_bench.cpp)
 target_link_libraries(radar4d_render_bench PRIVATE radar4d_render opencv_imgproc)
+
+# Milliseconds per 5000-point frame for the five heatmap views (binning + resize), single thread,
+# beside a cv::resize path and the NumPy reference of the tests run from the same program:
+#   build-bench/bench/radar4d_heatmap_bench [--repeats N]
+add_executable(radar4d_heatmap_bench heatmap_bench.cpp)
+target_link_libraries(radar4d_heatmap_bench PRIVATE radar4d_infer opencv_core opencv_imgproc)
+target_include_directories(radar4d_heatmap_bench PRIVATE ${RADAR4D_ROOT})
+target_compile_definitions(radar4d_heatmap_bench PRIVATE
+  RADAR4D_SOURCE_DIR="${RADAR4D_ROOT}" RADAR4D_PYTHON="/usr/bin/python3")

@@ -24,6 +24,8 @@ enum class RandomStream : std::uint64_t {
   kThermalTemporal = 7,
   // Particle volume clutter: detection, power, Doppler and noise per radar cell.
   kParticleClutter = 8,
+  // The order sequences are dealt into dataset splits (drawn with frame 0).
+  kDatasetSplit = 9,
 };
 
 // The SplitMix64 finalizer (Steele, Lea, Flood 2014): a bijective 64-bit mixer with full

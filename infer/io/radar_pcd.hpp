@@ -17,8 +17,10 @@ enum class PcdEncoding { kBinary, kAscii };
 void write_radar_pcd(const std::filesystem::path& file, const std::vector<RadarPoint>& points,
                      PcdEncoding encoding = PcdEncoding::kBinary);
 
-// InputError naming the file when it is not a PCD file or lacks x, y or z. Missing range,
-// azimuth and elevation are computed from x, y, z; other missing fields read as 0.
+// InputError naming the file (and the header or ASCII line) when it is not a PCD file, lacks x,
+// y or z, holds a NaN or infinite value, or holds more or less point data than its header says
+// (PCL's own page padding after binary data excepted). Missing range, azimuth and elevation are
+// computed from x, y, z; other missing fields read as 0.
 std::vector<RadarPoint> read_radar_pcd(const std::filesystem::path& file);
 
 }  // namespace radar4d::infer
