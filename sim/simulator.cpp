@@ -72,6 +72,13 @@ LabelImage Simulator::thermal_labels(const SimulatedFrame& frame) const {
   return render_person_labels(world_, calibration_.thermal, frame.ego.world_from_body);
 }
 
+LabelImage Simulator::thermal_labels(const SimulatedFrame& frame, const std::vector<std::uint32_t>& only_pixels) const {
+  check_posed_for(frame, "thermal_labels");
+  LabelCameraOptions options;
+  options.only_pixels = only_pixels;
+  return render_person_labels(world_, calibration_.thermal, frame.ego.world_from_body, options);
+}
+
 Rgb8Image Simulator::camera_image(const SimulatedFrame& frame) const {
   check_posed_for(frame, "camera_image");
   return render_color_image(world_, calibration_.camera, frame.ego.world_from_body, {}, scene_.particles);

@@ -56,6 +56,9 @@ class Simulator {
   // The thermal camera's person-id image (labels.png) of `frame`, ray cast through the world as
   // simulate() posed it. std::logic_error unless `frame` is the last frame simulated.
   LabelImage thermal_labels(const SimulatedFrame& frame) const;
+  // The same image with only `only_pixels` labelled (LabelCameraOptions::only_pixels), each as in
+  // the full image: for consumers that sample it, such as the Dataset4d mask.
+  LabelImage thermal_labels(const SimulatedFrame& frame, const std::vector<std::uint32_t>& only_pixels) const;
   // The color camera's image (camera.png) and the thermal camera's apparent temperatures
   // (thermal.png) of `frame` (sim/camera/camera_images.hpp), with the scene's ambient and the
   // run's seed; the same guard as thermal_labels.

@@ -161,15 +161,40 @@ LabelImage render_person_labels(const World& world, const CameraCalibration& cam
   const auto v_of = [width](size_t pixel) { return static_cast<int>(pixel / width); };
   RayBatches batches;
 
-  // One ray through every pixel centre.
+  // The pixels cast: all, or the requested ones and their 8-neighbours (whose labels the rim
+  // rule of a requested pixel reads), in pixel order.
+  std::vector<std::uint8_t> wanted;  // empty: every pixel
+  std::vector<std::uint32_t> cast_pixels;
+  if (!options.only_pixels.empty()) {
+    wanted.assign(pixel_count, 0);
+    std::vector<std::uint8_t> cast(pixel_count, 0);
+    const int w = k.width_px, h = k.height_px;
+    for (const std::uint32_t pixel : options.only_pixels) {
+      if (pixel >= pixel_count) throw std::logic_error("render_person_labels: only_pixels holds a pixel outside the image");
+      wanted[pixel] = 1;
+      const int u = u_of(pixel), v = v_of(pixel);
+      for (int vv = std::max(0, v - 1); vv <= std::min(h - 1, v + 1); ++vv) {
+        for (int uu = std::max(0, u - 1); uu <= std::min(w - 1, u + 1); ++uu) cast[static_cast<size_t>(vv) * width + uu] = 1;
+      }
+    }
+    for (size_t i = 0; i < pixel_count; ++i) {
+      if (cast[i]) cast_pixels.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  const bool subset = !wanted.empty();
+
+  // One ray through every pixel centre (of the cast pixels).
   batches.cast(
-      world, pixel_count, 1,
-      [&](size_t pixel, size_t) { return pixel_centre_ray(k, world_from_optical, u_of(pixel), v_of(pixel)); },
-      [&](size_t pixel, std::span<const Ray>, std::span<const RayHit> hit) {
-        labels.ids[pixel] = person_id_of(world, hit[0]);
+      world, subset ? cast_pixels.size() : pixel_count, 1,
+      [&](size_t item, size_t) {
+        const size_t pixel = subset ? cast_pixels[item] : item;
+        return pixel_centre_ray(k, world_from_optical, u_of(pixel), v_of(pixel));
+      },
+      [&](size_t item, std::span<const Ray>, std::span<const RayHit> hit) {
+        labels.ids[subset ? cast_pixels[item] : item] = person_id_of(world, hit[0]);
       });
 
-  // The pixels of some person's box, in pixel order.
+  // The (cast) pixels of some person's box, in pixel order.
   std::vector<std::uint8_t> near_person(pixel_count, 0);
   const Eigen::Isometry3d optical_from_world = world_from_optical.inverse();
   for (size_t person = 0; person < world.person_count(); ++person) {
@@ -181,8 +206,14 @@ LabelImage render_person_labels(const World& world, const CameraCalibration& cam
     }
   }
   std::vector<std::uint32_t> pixels;
-  for (size_t i = 0; i < pixel_count; ++i) {
-    if (near_person[i]) pixels.push_back(static_cast<std::uint32_t>(i));
+  if (subset) {
+    for (const std::uint32_t i : cast_pixels) {
+      if (near_person[i]) pixels.push_back(i);
+    }
+  } else {
+    for (size_t i = 0; i < pixel_count; ++i) {
+      if (near_person[i]) pixels.push_back(static_cast<std::uint32_t>(i));
+    }
   }
 
   // N×N sub-pixel rays for each, a vote per person hit; the centre ray (the pixel's id so far)
@@ -202,7 +233,17 @@ LabelImage render_person_labels(const World& world, const CameraCalibration& cam
         for (const RayHit& hit : sub_hits) tally.vote(person_id_of(world, hit));
         labels.ids[pixel] = tally.winner();
       });
-  if (m <= n) return labels;
+  // The neighbours were cast for the rim rule only: what is not asked for stays 0.
+  const auto clear_unwanted = [&] {
+    if (!subset) return;
+    for (const std::uint32_t i : cast_pixels) {
+      if (!wanted[i]) labels.ids[i] = 0;
+    }
+  };
+  if (m <= n) {
+    clear_unwanted();
+    return labels;
+  }
 
   // The silhouette's outer rim: a background pixel next to a person pixel (8-neighbours) may
   // hold a sliver of the person between its outermost N×N sample and its border. These are
@@ -210,7 +251,7 @@ LabelImage render_person_labels(const World& world, const CameraCalibration& cam
   std::vector<std::uint32_t> rim;
   const int w = k.width_px, h = k.height_px;
   for (const std::uint32_t pixel : pixels) {
-    if (labels.ids[pixel] != 0) continue;
+    if (labels.ids[pixel] != 0 || (subset && !wanted[pixel])) continue;
     const int u = u_of(pixel), v = v_of(pixel);
     bool next_to_person = false;
     for (int vv = std::max(0, v - 1); vv <= std::min(h - 1, v + 1) && !next_to_person; ++vv) {
@@ -233,6 +274,7 @@ LabelImage render_person_labels(const World& world, const CameraCalibration& cam
         for (const RayHit& hit : sub_hits) tally.vote(person_id_of(world, hit));
         labels.ids[rim[item]] = tally.winner();
       });
+  clear_unwanted();
   return labels;
 }
 

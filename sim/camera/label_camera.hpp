@@ -28,6 +28,8 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
 
 #include "core/calibration.hpp"
 #include "core/label_image.hpp"
@@ -43,6 +45,10 @@ struct LabelCameraOptions {
   // 0 (or M ≤ N) leaves the rim at N×N. supersampling = 1, edge_supersampling = 0 is the
   // pixel-centre rule.
   int edge_supersampling = 16;
+  // When not empty, only these pixels (row-major indices) are labelled, each exactly as in the
+  // full image; all others stay 0. Their 8-neighbours are cast too, as the rim rule needs them.
+  // For consumers that sample the image (the Dataset4d mask reads 16,384 of its 327,680 pixels).
+  std::vector<std::uint32_t> only_pixels;
 };
 
 // The world-frame ray through continuous pixel coordinates (u, v), pixel centres at integers:

@@ -435,6 +435,40 @@ TEST(LabelCamera, TheImageDoesNotDependOnTheThreadCount) {
   EXPECT_TRUE(render(1).ids == render(2).ids);
 }
 
+// A subset of the pixels (what the Dataset4d mask samples, say) is labelled exactly as in the
+// full image, the rim rule included, and nothing else is labelled.
+TEST(LabelCamera, OnlyTheRequestedPixelsAreLabelledAndExactlyAsInTheFullImage) {
+  TempDir dir;
+  const RigSpec rig = turned_rig();
+  const sim::Scene scene = load_test_scene(dir, rig_scene_yaml(rig, kGround, kOnePerson));
+  sim::Simulator simulator(scene);
+  const sim::SimulatedFrame frame = simulator.simulate(0);
+  const LabelImage full = simulator.thermal_labels(frame);
+  // Every 5th column of every 4th row (the mask's own sampling pattern), and every pixel of
+  // three whole rows, so silhouette and rim pixels are among them.
+  std::vector<std::uint32_t> wanted;
+  for (int v = 0; v < full.height_px; ++v) {
+    for (int u = 0; u < full.width_px; ++u) {
+      if ((v % 4 == 0 && u % 5 == 0) || v == 250 || v == 300 || v == 333) wanted.push_back(static_cast<std::uint32_t>(v * 640 + u));
+    }
+  }
+  const LabelImage subset = simulator.thermal_labels(frame, wanted);
+  std::vector<std::uint8_t> is_wanted(full.ids.size(), 0);
+  for (auto p : wanted) is_wanted[p] = 1;
+  long person_pixels = 0, mismatches = 0, stray = 0;
+  for (size_t i = 0; i < full.ids.size(); ++i) {
+    if (is_wanted[i]) {
+      mismatches += subset.ids[i] != full.ids[i];
+      person_pixels += full.ids[i] != 0;
+    } else {
+      stray += subset.ids[i] != 0;
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_EQ(stray, 0);
+  EXPECT_GT(person_pixels, 100) << "the requested pixels must cross the person";
+}
+
 // The focal length of a rig, from its numbers (the same as IndependentCamera's).
 double focal_px(const RigSpec& rig) { return 0.5 * rig.width_px / std::tan(0.5 * radians(rig.hfov_deg)); }
 
