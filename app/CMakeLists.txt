@@ -7,6 +7,9 @@ add_executable(radar4d
   simulation_output.cpp
   render_command.cpp
   golden_command.cpp
+  dataset_generation.cpp
+  generate_command.cpp
+  project_command.cpp
 )
 target_link_libraries(radar4d PRIVATE radar4d_sim radar4d_infer radar4d_render radar4d_golden CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json TBB::tbb)
 # The binary sits at the top of the build tree, where the README and the tests call it.

@@ -12,5 +12,7 @@ using Command = std::function<int()>;
 Command add_simulate_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
 Command add_golden_command(CLI::App& app);
+Command add_generate_command(CLI::App& app);
+Command add_project_command(CLI::App& app);
 
 }  // namespace radar4d::app

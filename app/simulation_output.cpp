@@ -15,6 +15,7 @@
 #include "core/frame_naming.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "infer/io/calibration_file.hpp"
 #include "infer/io/image_png.hpp"
 #include "infer/io/label_png.hpp"
 #include "infer/io/radar_pcd.hpp"
@@ -57,6 +58,10 @@ int write_simulation(const SimulationRequest& request) {
   resolved.seed = simulator.seed();
   resolved.frames = frames;
   write_file_atomically(out / "scene.yaml", sim::resolved_scene_yaml(resolved));
+  // What `radar4d project` needs to reproject radar.pcd into the thermal image.
+  infer::write_calibration_file(out / "calibration.yaml",
+                                infer::ThermalCalibration{simulator.calibration().thermal.intrinsics,
+                                                          simulator.calibration().thermal_from_radar()});
 
   std::unique_ptr<Progress> progress;
   if (request.progress) progress = std::make_unique<Progress>("simulate", static_cast<size_t>(frames), "frames");

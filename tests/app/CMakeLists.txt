@@ -23,3 +23,7 @@ add_dependencies(test_golden_cli radar4d)
 
 radar4d_add_test(test_simulate_images SOURCES test_simulate_images.cpp LIBS radar4d_infer nlohmann_json::nlohmann_json)
 add_dependencies(test_simulate_images radar4d)
+
+# generate and project end to end (NumPy checks the dataset; shards, resume, recorded layouts).
+radar4d_add_test(test_generate SOURCES test_generate.cpp LIBS radar4d_infer GTest::gmock)
+add_dependencies(test_generate radar4d)

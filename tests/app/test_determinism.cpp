@@ -36,9 +36,10 @@ TEST(Determinism, ThreadCountAndRepeatGiveIdenticalBytes) {
   const auto t2b = read_tree(tmp / "t2b");
 
   // The expected layout: six frame folders, each with radar.pcd, camera.png, thermal.png,
-  // labels.png and frame.json, and scene.yaml.
-  ASSERT_EQ(t1.size(), 6u * 5 + 1);
+  // labels.png and frame.json, and scene.yaml and calibration.yaml.
+  ASSERT_EQ(t1.size(), 6u * 5 + 2);
   EXPECT_TRUE(t1.count("scene.yaml"));
+  EXPECT_TRUE(t1.count("calibration.yaml"));
   long total_points = 0;
   for (int f = 0; f < 6; ++f) {
     char folder[32];

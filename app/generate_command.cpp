@@ -1,0 +1,98 @@
+// radar4d generate SCENE... --out DIR: a Dataset4d dataset, one sequence per scene
+// (app/dataset_generation.hpp); `--shard K/N` makes a deterministic share of the frames and
+// `--merge DIR` finishes a sharded dataset; `--resume` skips finished frames.
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "app/dataset_generation.hpp"
+#include "core/error.hpp"
+
+namespace radar4d::app {
+namespace {
+
+struct GenerateOptions {
+  std::vector<std::string> scenes;
+  std::string out = "out/dataset";
+  std::optional<int> frames;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::uint64_t> split_seed;
+  std::string realization = "max-power";
+  std::string split_ratios = "0.563,0.165,0.272";
+  std::string shard;
+  std::string merge;
+  bool resume = false;
+  int threads = 0;
+};
+
+infer::SplitRatios parse_ratios(const std::string& text) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, ',')) {
+    try {
+      std::size_t used = 0;
+      values.push_back(std::stod(part, &used));
+      if (used != part.size()) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw UsageError("--split-ratios: '" + part + "' is not a number");
+    }
+  }
+  if (values.size() != 3) throw UsageError("--split-ratios: expected TRAIN,VALIDATION,TEST, e.g. 0.563,0.165,0.272");
+  for (double v : values) {
+    if (!(v >= 0.0) || v > 1e6) throw UsageError("--split-ratios: ratios must be non-negative");
+  }
+  if (values[0] + values[1] + values[2] <= 0) throw UsageError("--split-ratios: ratios sum to 0");
+  return {values[0], values[1], values[2]};
+}
+
+int run_generate(const GenerateOptions& options) {
+  if (!options.merge.empty()) {
+    if (!options.scenes.empty() || !options.shard.empty() || options.resume) {
+      throw UsageError("--merge DIR takes no scenes, --shard or --resume");
+    }
+    return merge_dataset(options.merge);
+  }
+  GenerateRequest request;
+  request.scenes = options.scenes;
+  request.out = options.out;
+  request.frames = options.frames;
+  request.seed = options.seed;
+  request.split_seed = options.split_seed.value_or(options.seed.value_or(0));
+  const auto realization = infer::realization_from_string(options.realization);
+  if (!realization) throw UsageError("--realization: unknown '" + options.realization + "'");
+  request.realization = *realization;
+  request.ratios = parse_ratios(options.split_ratios);
+  if (!options.shard.empty()) std::tie(request.shard, request.shard_count) = parse_shard(options.shard);
+  request.resume = options.resume;
+  request.threads = options.threads;
+  return generate_dataset(request);
+}
+
+}  // namespace
+
+Command add_generate_command(CLI::App& app) {
+  auto options = std::make_shared<GenerateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "generate", "Make a Dataset4d dataset (five-view heatmaps, EA masks, thermal images) from scenes, one sequence per scene");
+  cmd->add_option("scenes", options->scenes, "Scene files (YAML, version 1); each becomes a sequence named after its file");
+  cmd->add_option("--out", options->out, "Output folder; the dataset goes into OUT/Dataset4d")->capture_default_str();
+  cmd->add_option("--frames", options->frames, "Frames per scene (default: each scene's)")->check(CLI::Range(1, 10000000));
+  cmd->add_option("--seed", options->seed, "Run seed for every scene (default: each scene's)");
+  cmd->add_option("--split-seed", options->split_seed, "Seed of the sequence-to-split assignment (default: --seed, else 0)");
+  std::string names;
+  for (const std::string& n : infer::realization_names()) names += (names.empty() ? "" : ", ") + n;
+  cmd->add_option("--realization", options->realization, "Cell value: " + names)->capture_default_str();
+  cmd->add_option("--split-ratios", options->split_ratios, "Train,Validation,Test fractions of the frames")
+      ->capture_default_str();
+  cmd->add_option("--shard", options->shard, "Make only share K of N of the frames (K/N); finish with --merge");
+  cmd->add_flag("--resume", options->resume, "Skip frames a previous (interrupted) run finished");
+  cmd->add_option("--merge", options->merge, "Write the indices and statistics of a dataset whose shards are all done");
+  cmd->add_option("--threads", options->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  return [options]() { return run_generate(*options); };
+}
+
+}  // namespace radar4d::app

@@ -1,0 +1,287 @@
+// `radar4d generate` and `radar4d project` end to end: the dataset NumPy loads, shards merged
+// and a killed run resumed give the bytes of one uninterrupted run, recorded PCDs in the three
+// layouts give the heatmaps of the synthetic frames, and bad input leaves nothing behind.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "infer/heatmap/heatmaps.hpp"
+#include "infer/io/calibration_file.hpp"
+#include "infer/io/radar_pcd.hpp"
+#include "infer/io/recorded_pcd.hpp"
+#include "tests/support/cli_support.hpp"
+
+namespace radar4d::testing {
+namespace {
+
+using ::testing::HasSubstr;
+
+const fs::path kScenes = fs::path(RADAR4D_SOURCE_DIR) / "scenes";
+const fs::path kChecker = fs::path(RADAR4D_SOURCE_DIR) / "tests/infer/dataset/check_dataset4d.py";
+constexpr int kFrames = 6;
+
+std::string scene_args() {
+  return quote(kScenes / "yard_demo.yaml") + " " + quote(kScenes / "tent_dust_stand_clear.yaml") + " --frames " +
+         std::to_string(kFrames);
+}
+
+// The reference: one uninterrupted run on two threads, made once for the suite.
+class Generate : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = new TempDir();
+    result_ = new CommandResult(run_radar4d("generate " + scene_args() + " --threads 2 --out " + quote(reference()), 300));
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete tmp_;
+  }
+  static fs::path reference() { return tmp_->path() / "reference"; }
+  static const CommandResult& result() { return *result_; }
+
+  static TempDir* tmp_;
+  static CommandResult* result_;
+};
+TempDir* Generate::tmp_ = nullptr;
+CommandResult* Generate::result_ = nullptr;
+
+TEST_F(Generate, NumPyLoadsEveryArrayAndTheIndicesMatchTheFiles) {
+  ASSERT_EQ(result().exit_code, 0) << result().err;
+  // The spec's statistics, printed beside the paper's.
+  EXPECT_THAT(result().out, HasSubstr("frames                       12"));
+  EXPECT_THAT(result().out, HasSubstr("person pixels of the masks"));
+  EXPECT_THAT(result().out, HasSubstr("masks with a person"));
+  EXPECT_THAT(result().out, HasSubstr("points per frame             p50"));
+
+  const CommandResult check =
+      run_command(std::string(RADAR4D_PYTHON) + " " + quote(kChecker) + " " + quote(reference() / "Dataset4d"));
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  EXPECT_THAT(check.out, HasSubstr("ok 12 frames"));
+
+  const auto tree = read_tree(reference() / "Dataset4d");
+  for (const char* file : {"data_seq_ref.json", "light_dataset_frame_oriented.json", "pcd_stats.json", "ea_stats_all.json",
+                           "er_stats_all.json", "ed_stats_all.json", "ra_stats_all.json", "da_stats_all.json",
+                           "ea_weights.json", "seq_tags.json", "dataset_stats.json"}) {
+    EXPECT_TRUE(tree.count(file)) << file;
+  }
+  // Fixed from the preset, and said so.
+  EXPECT_THAT(tree.at("pcd_stats.json"), HasSubstr("\"fixed_from\": \"sensor preset hugin-a3\""));
+  EXPECT_THAT(tree.at("seq_tags.json"), HasSubstr("\"environment\": \"tent\""));
+  // The person standing in the tent is in the masks.
+  EXPECT_THAT(tree.at("dataset_stats.json"), ::testing::Not(HasSubstr("\"masks_with_person_fraction\": 0.0,")));
+}
+
+TEST_F(Generate, ShardsOnOneThreadMergedEqualTheSingleRun) {
+  ASSERT_EQ(result().exit_code, 0) << result().err;
+  TempDir tmp;
+  const fs::path out = tmp / "sharded";
+  for (const char* shard : {"2/3", "1/3"}) {
+    const CommandResult r = run_radar4d("generate " + scene_args() + " --threads 1 --shard " + shard + " --out " + quote(out), 300);
+    ASSERT_EQ(r.exit_code, 0) << shard << ": " << r.err;
+  }
+  // Merging before the last shard is done names the missing frame and writes no index.
+  const CommandResult early = run_radar4d("generate --merge " + quote(out));
+  EXPECT_EQ(early.exit_code, 2) << early.err;
+  EXPECT_THAT(early.err, HasSubstr("is not finished"));
+  EXPECT_FALSE(fs::exists(out / "Dataset4d" / "data_seq_ref.json"));
+
+  const CommandResult last = run_radar4d("generate " + scene_args() + " --threads 1 --shard 3/3 --out " + quote(out), 300);
+  ASSERT_EQ(last.exit_code, 0) << last.err;
+  const CommandResult merge = run_radar4d("generate --merge " + quote(out));
+  ASSERT_EQ(merge.exit_code, 0) << merge.err;
+  EXPECT_EQ(merge.out, result().out) << "the merge prints the single run's statistics";
+
+  const auto expected = read_tree(reference());
+  const auto actual = read_tree(out);
+  ASSERT_EQ(actual.size(), expected.size());
+  for (const auto& [name, bytes] : expected) {
+    ASSERT_TRUE(actual.count(name)) << name;
+    EXPECT_TRUE(actual.at(name) == bytes) << name << " differs";
+  }
+}
+
+TEST_F(Generate, AKilledRunResumedEqualsTheSingleRun) {
+  ASSERT_EQ(result().exit_code, 0) << result().err;
+  TempDir tmp;
+  const fs::path out = tmp / "killed";
+  // Start a run, SIGKILL it once two frames are finished, check it was cut short.
+  const std::string records = (out / "Dataset4d" / ".radar4d" / "frames").string();
+  const std::string script = quote(RADAR4D_BINARY) + " generate " + scene_args() + " --threads 2 --out " + quote(out) +
+                             " >/dev/null 2>&1 & pid=$!; "
+                             "for i in $(seq 1 3000); do n=$(find '" + records +
+                             "' -name '*.json' 2>/dev/null | wc -l); [ \"$n\" -ge 2 ] && break; sleep 0.01; done; "
+                             "kill -9 $pid; wait $pid; echo killed";
+  const CommandResult killed = run_command(script);
+  ASSERT_THAT(killed.out, HasSubstr("killed"));
+  ASSERT_FALSE(fs::exists(out / "Dataset4d" / "data_seq_ref.json")) << "the run finished before it was killed";
+
+  // --resume skips the finished frames, redoes the rest and leaves the bytes of one run.
+  const CommandResult resumed = run_radar4d("generate " + scene_args() + " --threads 1 --resume --out " + quote(out), 300);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_THAT(resumed.err, HasSubstr("already finished"));
+
+  const auto expected = read_tree(reference());
+  const auto actual = read_tree(out);
+  ASSERT_EQ(actual.size(), expected.size());
+  for (const auto& [name, bytes] : expected) {
+    ASSERT_TRUE(actual.count(name)) << name;
+    EXPECT_TRUE(actual.at(name) == bytes) << name << " differs";
+  }
+}
+
+TEST_F(Generate, OtherScenesIntoTheSameFolderAreRefused) {
+  ASSERT_EQ(result().exit_code, 0) << result().err;
+  TempDir tmp;
+  const fs::path out = tmp / "d";
+  ASSERT_EQ(run_radar4d("generate " + quote(kScenes / "yard_demo.yaml") + " --frames 1 --out " + quote(out)).exit_code, 0);
+  const CommandResult other = run_radar4d("generate " + quote(kScenes / "yard_demo.yaml") + " --frames 2 --out " + quote(out));
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_THAT(other.err, HasSubstr("other scenes or options"));
+}
+
+// Recorded sequences in each of the three layouts, made from `simulate` output of the reference's
+// first scene, projected with the reference's statistics, give its heatmaps byte for byte.
+TEST_F(Generate, RecordedLayoutsGiveTheSyntheticHeatmaps) {
+  ASSERT_EQ(result().exit_code, 0) << result().err;
+  TempDir tmp;
+  const fs::path simulated = tmp / "radar4d" / "yard_demo";
+  const CommandResult sim =
+      run_radar4d("simulate " + quote(kScenes / "yard_demo.yaml") + " --frames " + std::to_string(kFrames) + " --out " + quote(simulated));
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  const infer::ThermalCalibration calibration = infer::read_calibration_file(simulated / "calibration.yaml");
+
+  const fs::path sensrad = tmp / "sensrad" / "yard_demo";
+  const fs::path projected = tmp / "projected" / "yard_demo";
+  fs::create_directories(sensrad / "thermal");
+  fs::create_directories(sensrad / "labels");
+  fs::create_directories(projected / "thermal");
+  fs::create_directories(projected / "labels");
+  fs::copy_file(simulated / "calibration.yaml", sensrad / "calibration.yaml");
+  for (int f = 0; f < kFrames; ++f) {
+    char name[16];
+    std::snprintf(name, sizeof name, "%06d", f);
+    const fs::path frame = simulated / "frames" / name;
+    const std::vector<RadarPoint> points = infer::read_radar_pcd(frame / "radar.pcd");
+    const std::string stem = std::string("scan_") + name;
+    infer::write_sensrad_pcd(sensrad / (stem + ".pcd"), points);
+    infer::write_projected_pcd(projected / (stem + ".pcd"),
+                               infer::project_to_image(points, calibration.thermal_from_radar, calibration.intrinsics));
+    for (const fs::path& folder : {sensrad, projected}) {
+      fs::copy_file(frame / "thermal.png", folder / "thermal" / (stem + ".png"));
+      fs::copy_file(frame / "labels.png", folder / "labels" / (stem + ".png"));
+    }
+  }
+
+  const fs::path stats = reference() / "Dataset4d" / "pcd_stats.json";
+  for (const char* layout : {"radar4d", "sensrad", "projected"}) {
+    const fs::path out = tmp / (std::string("out_") + layout);
+    const CommandResult r = run_radar4d("project " + quote(tmp / layout) + " --stats " + quote(stats) + " --out " + quote(out));
+    ASSERT_EQ(r.exit_code, 0) << layout << ": " << r.err;
+    const auto expected = read_tree(reference() / "Dataset4d" / "yard_demo");
+    const auto actual = read_tree(out / "Dataset4d" / "yard_demo");
+    ASSERT_EQ(actual.size(), expected.size()) << layout;
+    for (const auto& [name, bytes] : expected) {
+      ASSERT_TRUE(actual.count(name)) << layout << ": " << name;
+      EXPECT_TRUE(actual.at(name) == bytes) << layout << ": " << name << " differs";
+    }
+  }
+}
+
+// One line on stderr, exit 2, the file named, and no dataset folder.
+void expect_refused(const CommandResult& r, const std::string& names, const fs::path& out) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  const auto lines = split_lines(r.err);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_THAT(lines.back(), HasSubstr("radar4d: error: "));
+  EXPECT_THAT(lines.back(), HasSubstr(names));
+  EXPECT_FALSE(fs::exists(out / "Dataset4d")) << "bad input left a dataset behind: " << r.err;
+}
+
+TEST(Project, MalformedPcdFilesAreRefusedBeforeAnythingIsWritten) {
+  TempDir tmp;
+  const std::string header =
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z power doppler\nSIZE 4 4 4 4 4\nTYPE F F F F F\nCOUNT 1 1 1 1 1\n";
+  auto ascii = [&](int width, int points, const std::string& rows) {
+    return header + "WIDTH " + std::to_string(width) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
+           std::to_string(points) + "\nDATA ascii\n" + rows;
+  };
+  const std::string good = ascii(2, 2, "320 256 10 30 -1\n100 50 20 25 0.5\n");
+  const std::map<std::string, std::string> bad = {
+      {"truncated", ascii(3, 3, "320 256 10 30 -1\n100 50 20 25 0.5\n")},
+      {"field_count", ascii(2, 2, "320 256 10 30\n100 50 20 25 0.5\n")},
+      {"nan", ascii(2, 2, "320 256 nan 30 -1\n100 50 20 25 0.5\n")},
+      {"lying_header", ascii(2, 3, "320 256 10 30 -1\n100 50 20 25 0.5\n")},
+  };
+  for (const auto& [name, text] : bad) {
+    const fs::path sequence = tmp / name / "seq";
+    fs::create_directories(sequence);
+    write_text(sequence / "000000.pcd", good);
+    write_text(sequence / "000001.pcd", text);
+    const fs::path out = tmp / ("out_" + name);
+    expect_refused(run_radar4d("project " + quote(tmp / name) + " --out " + quote(out)), "000001.pcd", out);
+  }
+  // The good one alone works.
+  const fs::path sequence = tmp / "good" / "seq";
+  fs::create_directories(sequence);
+  write_text(sequence / "000000.pcd", good);
+  write_text(sequence / "000001.pcd", good);
+  const CommandResult ok = run_radar4d("project " + quote(tmp / "good") + " --out " + quote(tmp / "out_good"));
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  // No thermal images and no labels in this recording: arrays and indices only.
+  const CommandResult check = run_command(std::string(RADAR4D_PYTHON) + " " + quote(kChecker) + " " +
+                                          quote(tmp / "out_good" / "Dataset4d") + " --no-annotations --no-camera-images");
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  EXPECT_THAT(check.out, HasSubstr("ok 2 frames"));
+}
+
+TEST(Project, RadarFramePointsWithoutCalibrationAndUnwritableOutputsAreRefused) {
+  TempDir tmp;
+  const fs::path sequence = tmp / "rec" / "seq";
+  fs::create_directories(sequence);
+  std::vector<RadarPoint> points(3);
+  for (int i = 0; i < 3; ++i) {
+    points[i].x_m = 5.0f + i;
+    points[i].range_m = 5.0f + i;
+    points[i].power_db = 20.0f + i;
+    points[i].doppler_mps = -1.0f + i;
+  }
+  infer::write_sensrad_pcd(sequence / "a.pcd", points);
+  const fs::path out = tmp / "out";
+  expect_refused(run_radar4d("project " + quote(tmp / "rec") + " --out " + quote(out)), "calibration", out);
+  expect_refused(run_radar4d("project " + quote(tmp / "rec") + " --calib " + quote(tmp / "nope.yaml") + " --out " + quote(out)),
+                 "nope.yaml", out);
+
+  // An output folder below a regular file cannot be made.
+  write_text(tmp / "file", "x");
+  infer::ThermalCalibration calibration;
+  calibration.intrinsics = PinholeIntrinsics::from_hfov(640, 512, 0.785);
+  calibration.thermal_from_radar.linear() = optical_from_body_axes();
+  infer::write_calibration_file(tmp / "calib.yaml", calibration);
+  const CommandResult r = run_radar4d("project " + quote(tmp / "rec") + " --calib " + quote(tmp / "calib.yaml") + " --out " +
+                                      quote(tmp / "file" / "out"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("cannot create output folder"));
+
+  const CommandResult g = run_radar4d("generate " + quote(kScenes / "yard_demo.yaml") + " --frames 1 --out " +
+                                      quote(tmp / "file" / "gen"));
+  EXPECT_EQ(g.exit_code, 2) << g.err;
+  EXPECT_THAT(g.err, HasSubstr("cannot create output folder"));
+}
+
+TEST(GenerateInput, BadScenesAndShardsAreRefusedWithNothingWritten) {
+  TempDir tmp;
+  const fs::path out = tmp / "out";
+  write_text(tmp / "broken.yaml", "version: 1\nframes: 2\nno_such_key: 3\n");
+  expect_refused(run_radar4d("generate " + quote(kScenes / "yard_demo.yaml") + " " + quote(tmp / "broken.yaml") +
+                             " --out " + quote(out)),
+                 "broken.yaml:", out);
+  expect_refused(run_radar4d("generate " + quote(kScenes / "yard_demo.yaml") + " --shard 4/3 --out " + quote(out)), "--shard",
+                 out);
+  expect_refused(run_radar4d("generate " + quote(kScenes / "yard_demo.yaml") + " " + quote(kScenes / "yard_demo.yaml") +
+                             " --out " + quote(out)),
+                 "yard_demo", out);
+}
+
+}  // namespace
+}  // namespace radar4d::testing
