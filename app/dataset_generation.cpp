@@ -17,6 +17,8 @@
 #include <system_error>
 #include <thread>
 
+#include <unistd.h>
+
 #include "app/progress.hpp"
 #include "core/error.hpp"
 #include "core/atomic_file.hpp"
@@ -290,8 +292,19 @@ int generate_dataset(const GenerateRequest& request) {
     test.close();
     fs::remove(probe, ec);
   }
-  infer::remove_stale_temporaries(root);
-  write_file_atomically(paths.plan_file(), plan.dump(2) + "\n");
+  // Shards of one dataset may run at once (a Slurm array), so a shard never removes temporaries
+  // (they may be another shard's files in flight; a frame redone overwrites its own, and the
+  // merge removes the rest), and the plan goes through a temporary of this process's own.
+  if (request.shard_count == 1) infer::remove_stale_temporaries(root);
+  if (!fs::exists(paths.plan_file(), ec)) {
+    const fs::path temporary = paths.bookkeeping_folder() / (".plan.json." + std::to_string(::getpid()) + ".tmp");
+    {
+      std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+      out << plan.dump(2) << "\n";
+      if (!out) throw UsageError("cannot write into output folder " + root.string());
+    }
+    commit_temporary(temporary, paths.plan_file());
+  }
 
   spdlog::info("generate: {} sequences, {} frames; this run makes frames [{}, {}) (shard {}/{}), realization {}, {} threads",
                sequences.size(), total_frames, begin, end, request.shard, request.shard_count,
@@ -409,6 +422,7 @@ int generate_dataset(const GenerateRequest& request) {
                  request.shard_count, request.out.string());
     return 0;
   }
+  infer::remove_stale_temporaries(root);
   return finalize_and_report(paths, plan);
 }
 

@@ -72,14 +72,15 @@ TEST_F(Generate, NumPyLoadsEveryArrayAndTheIndicesMatchTheFiles) {
   EXPECT_THAT(tree.at("dataset_stats.json"), ::testing::Not(HasSubstr("\"masks_with_person_fraction\": 0.0,")));
 }
 
-TEST_F(Generate, ShardsOnOneThreadMergedEqualTheSingleRun) {
+TEST_F(Generate, ConcurrentShardsOnOneThreadMergedEqualTheSingleRun) {
   ASSERT_EQ(result().exit_code, 0) << result().err;
   TempDir tmp;
   const fs::path out = tmp / "sharded";
-  for (const char* shard : {"2/3", "1/3"}) {
-    const CommandResult r = run_radar4d("generate " + scene_args() + " --threads 1 --shard " + shard + " --out " + quote(out), 300);
-    ASSERT_EQ(r.exit_code, 0) << shard << ": " << r.err;
-  }
+  // Shards 2/3 and 1/3 at the same time into the same folder, as a job array would run them.
+  const std::string shard = quote(RADAR4D_BINARY) + " generate " + scene_args() + " --threads 1 --out " + quote(out);
+  const CommandResult both = run_command("timeout 300 " + shard + " --shard 2/3 & a=$!; timeout 300 " + shard +
+                                         " --shard 1/3 & b=$!; wait $a; ra=$?; wait $b; rb=$?; echo \"$ra $rb\"");
+  ASSERT_THAT(both.out, HasSubstr("0 0")) << both.err;
   // Merging before the last shard is done names the missing frame and writes no index.
   const CommandResult early = run_radar4d("generate --merge " + quote(out));
   EXPECT_EQ(early.exit_code, 2) << early.err;
