@@ -14,5 +14,6 @@ Command add_render_command(CLI::App& app);
 Command add_golden_command(CLI::App& app);
 Command add_generate_command(CLI::App& app);
 Command add_project_command(CLI::App& app);
+Command add_models_command(CLI::App& app);
 
 }  // namespace radar4d::app

@@ -81,19 +81,8 @@ infer::PointStatistics preset_statistics(const std::vector<PlannedSequence>& seq
                                      {power_min, power_min},
                                      {-p.doppler_max_mps, p.doppler_max_mps},
                                      {rcs_min, rcs_min}};
-    if (first) {
-      s = one;
-      first = false;
-      continue;
-    }
-    auto widen = [](infer::ValueInterval& a, const infer::ValueInterval& b) {
-      a.min = std::min(a.min, b.min);
-      a.max = std::max(a.max, b.max);
-    };
-    widen(s.range_m, one.range_m);
-    widen(s.power_db, one.power_db);
-    widen(s.doppler_mps, one.doppler_mps);
-    widen(s.rcs_dbsm, one.rcs_dbsm);
+    s = first ? one : infer::widened(s, one);
+    first = false;
   }
   std::string joined;
   for (const std::string& n : names) joined += (joined.empty() ? "" : "+") + n;
@@ -179,6 +168,27 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 }  // namespace
+
+infer::SplitRatios parse_split_ratios(const std::string& text) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, ',')) {
+    try {
+      std::size_t used = 0;
+      values.push_back(std::stod(part, &used));
+      if (used != part.size()) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw UsageError("--split-ratios: '" + part + "' is not a number");
+    }
+  }
+  if (values.size() != 3) throw UsageError("--split-ratios: expected TRAIN,VALIDATION,TEST, e.g. 0.563,0.165,0.272");
+  for (double v : values) {
+    if (!(v >= 0.0) || v > 1e6) throw UsageError("--split-ratios: ratios must be non-negative");
+  }
+  if (values[0] + values[1] + values[2] <= 0) throw UsageError("--split-ratios: ratios sum to 0");
+  return {values[0], values[1], values[2]};
+}
 
 std::pair<int, int> parse_shard(const std::string& text) {
   const auto slash = text.find('/');

@@ -42,6 +42,10 @@ int generate_dataset(const GenerateRequest& request);
 // `radar4d generate --merge DIR`: the indices and statistics once every shard has finished.
 int merge_dataset(const std::filesystem::path& out, bool progress = true);
 
+// "TRAIN,VALIDATION,TEST" fractions (--split-ratios); UsageError unless three non-negative
+// numbers with a positive sum.
+infer::SplitRatios parse_split_ratios(const std::string& text);
+
 // "K/N" with 1 ≤ K ≤ N; UsageError otherwise.
 std::pair<int, int> parse_shard(const std::string& text);
 

@@ -3,7 +3,6 @@
 // `--merge DIR` finishes a sharded dataset; `--resume` skips finished frames.
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -28,27 +27,6 @@ struct GenerateOptions {
   int threads = 0;
 };
 
-infer::SplitRatios parse_ratios(const std::string& text) {
-  std::vector<double> values;
-  std::stringstream in(text);
-  std::string part;
-  while (std::getline(in, part, ',')) {
-    try {
-      std::size_t used = 0;
-      values.push_back(std::stod(part, &used));
-      if (used != part.size()) throw std::invalid_argument(part);
-    } catch (const std::exception&) {
-      throw UsageError("--split-ratios: '" + part + "' is not a number");
-    }
-  }
-  if (values.size() != 3) throw UsageError("--split-ratios: expected TRAIN,VALIDATION,TEST, e.g. 0.563,0.165,0.272");
-  for (double v : values) {
-    if (!(v >= 0.0) || v > 1e6) throw UsageError("--split-ratios: ratios must be non-negative");
-  }
-  if (values[0] + values[1] + values[2] <= 0) throw UsageError("--split-ratios: ratios sum to 0");
-  return {values[0], values[1], values[2]};
-}
-
 int run_generate(const GenerateOptions& options) {
   if (!options.merge.empty()) {
     if (!options.scenes.empty() || !options.shard.empty() || options.resume) {
@@ -65,7 +43,7 @@ int run_generate(const GenerateOptions& options) {
   const auto realization = infer::realization_from_string(options.realization);
   if (!realization) throw UsageError("--realization: unknown '" + options.realization + "'");
   request.realization = *realization;
-  request.ratios = parse_ratios(options.split_ratios);
+  request.ratios = parse_split_ratios(options.split_ratios);
   if (!options.shard.empty()) std::tie(request.shard, request.shard_count) = parse_shard(options.shard);
   request.resume = options.resume;
   request.threads = options.threads;

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   add(radar4d::app::add_project_command(app));
   add(radar4d::app::add_render_command(app));
   add(radar4d::app::add_golden_command(app));
+  add(radar4d::app::add_models_command(app));
 
   auto is_subcommand = [&](const std::string& name) {
     for (const CLI::App* sub : app.get_subcommands({})) {

@@ -41,15 +41,6 @@ struct ProjectOptions {
   double power_offset_db = 0.0;
 };
 
-infer::SplitRatios ratios_from(const std::string& text) {
-  infer::SplitRatios r;
-  if (std::sscanf(text.c_str(), "%lf,%lf,%lf", &r.train, &r.validation, &r.test) != 3 || r.train < 0 ||
-      r.validation < 0 || r.test < 0 || r.train + r.validation + r.test <= 0) {
-    throw UsageError("--split-ratios: expected TRAIN,VALIDATION,TEST non-negative fractions, got '" + text + "'");
-  }
-  return r;
-}
-
 // The points of one frame in the thermal image, and all its points for the statistics.
 struct FramePoints {
   std::vector<infer::ProjectedPoint> in_image;
@@ -95,7 +86,7 @@ int run_project(const ProjectOptions& options) {
     layout = infer::pcd_layout_from_string(options.layout);
     if (!layout) throw UsageError("--layout: expected auto, radar4d, sensrad or projected, got '" + options.layout + "'");
   }
-  const infer::SplitRatios ratios = ratios_from(options.split_ratios);
+  const infer::SplitRatios ratios = parse_split_ratios(options.split_ratios);
   infer::RcsModel rcs;
   rcs.reference_snr_db = options.reference_snr_db;
   rcs.power_offset_db = options.power_offset_db;

@@ -340,9 +340,8 @@ ordered_json pcd_stats_json(const PointStatistics& stats, const std::optional<st
   return j;
 }
 
-namespace {
-
-PointStatistics widened(PointStatistics a, const PointStatistics& b) {
+PointStatistics widened(const PointStatistics& first, const PointStatistics& b) {
+  PointStatistics a = first;
   auto widen = [](ValueInterval& x, const ValueInterval& y) {
     x.min = std::min(x.min, y.min);
     x.max = std::max(x.max, y.max);
@@ -353,8 +352,6 @@ PointStatistics widened(PointStatistics a, const PointStatistics& b) {
   widen(a.rcs_dbsm, b.rcs_dbsm);
   return a;
 }
-
-}  // namespace
 
 PointStatistics point_statistics_from_json(const json& j, const std::string& file) {
   if (!j.is_object()) throw InputError(file, 0, "expected a JSON object with range, power and doppler");

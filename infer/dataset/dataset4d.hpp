@@ -140,6 +140,8 @@ std::optional<FrameRecord> read_frame_record(const Dataset4dPaths& paths, const 
 nlohmann::ordered_json pcd_stats_json(const PointStatistics& stats, const std::optional<std::string>& fixed_from,
                                       const std::optional<PointStatistics>& observed = std::nullopt);
 PointStatistics point_statistics_from_json(const nlohmann::json& j, const std::string& file);
+// The smallest intervals holding both: min of the minima, max of the maxima, per quantity.
+PointStatistics widened(const PointStatistics& a, const PointStatistics& b);
 // InputError unless the range and Doppler spans are positive (the projection divides by them).
 PointStatistics read_pcd_stats(const std::filesystem::path& file);
 

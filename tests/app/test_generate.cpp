@@ -26,6 +26,17 @@ std::string scene_args() {
          std::to_string(kFrames);
 }
 
+// The two trees hold the same files with the same bytes.
+void expect_same_files(const fs::path& expected_root, const fs::path& actual_root, const std::string& what) {
+  const auto expected = read_tree(expected_root);
+  const auto actual = read_tree(actual_root);
+  ASSERT_EQ(actual.size(), expected.size()) << what;
+  for (const auto& [name, bytes] : expected) {
+    ASSERT_TRUE(actual.count(name)) << what << ": " << name;
+    EXPECT_TRUE(actual.at(name) == bytes) << what << ": " << name << " differs";
+  }
+}
+
 // The reference: one uninterrupted run on two threads, made once for the suite.
 class Generate : public ::testing::Test {
  protected:
@@ -93,13 +104,7 @@ TEST_F(Generate, ConcurrentShardsOnOneThreadMergedEqualTheSingleRun) {
   ASSERT_EQ(merge.exit_code, 0) << merge.err;
   EXPECT_EQ(merge.out, result().out) << "the merge prints the single run's statistics";
 
-  const auto expected = read_tree(reference());
-  const auto actual = read_tree(out);
-  ASSERT_EQ(actual.size(), expected.size());
-  for (const auto& [name, bytes] : expected) {
-    ASSERT_TRUE(actual.count(name)) << name;
-    EXPECT_TRUE(actual.at(name) == bytes) << name << " differs";
-  }
+  expect_same_files(reference(), out, "");
 }
 
 TEST_F(Generate, AKilledRunResumedEqualsTheSingleRun) {
@@ -122,13 +127,7 @@ TEST_F(Generate, AKilledRunResumedEqualsTheSingleRun) {
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_THAT(resumed.err, HasSubstr("already finished"));
 
-  const auto expected = read_tree(reference());
-  const auto actual = read_tree(out);
-  ASSERT_EQ(actual.size(), expected.size());
-  for (const auto& [name, bytes] : expected) {
-    ASSERT_TRUE(actual.count(name)) << name;
-    EXPECT_TRUE(actual.at(name) == bytes) << name << " differs";
-  }
+  expect_same_files(reference(), out, "");
 }
 
 TEST_F(Generate, OtherScenesIntoTheSameFolderAreRefused) {
@@ -179,13 +178,7 @@ TEST_F(Generate, RecordedLayoutsGiveTheSyntheticHeatmaps) {
     const fs::path out = tmp / (std::string("out_") + layout);
     const CommandResult r = run_radar4d("project " + quote(tmp / layout) + " --stats " + quote(stats) + " --out " + quote(out));
     ASSERT_EQ(r.exit_code, 0) << layout << ": " << r.err;
-    const auto expected = read_tree(reference() / "Dataset4d" / "yard_demo");
-    const auto actual = read_tree(out / "Dataset4d" / "yard_demo");
-    ASSERT_EQ(actual.size(), expected.size()) << layout;
-    for (const auto& [name, bytes] : expected) {
-      ASSERT_TRUE(actual.count(name)) << layout << ": " << name;
-      EXPECT_TRUE(actual.at(name) == bytes) << layout << ": " << name << " differs";
-    }
+    expect_same_files(reference() / "Dataset4d" / "yard_demo", out / "Dataset4d" / "yard_demo", layout);
   }
 }
 
