@@ -2,14 +2,18 @@
 // implementation of the tests (the peer) and a cv::resize-based path.
 //
 // A deterministic 5000-point frame spread over the 640 × 512 image and the dataset statistics is
-// projected (bin_points + resize to the network sizes, realization max-power, one thread):
-//   1. ours: project_heatmaps, and its two halves (bin_points; resize_to_network);
+// projected (bin_points + resize to the network sizes, realization max-power):
+//   1. ours: project_heatmaps_into on one thread (HeatmapThreads::kOne) and on two
+//      (HeatmapThreads::kTwo, TBB tasks; what kAuto picks when the arena has two threads),
+//      project_heatmaps (kAuto, new grids per frame), and the one-thread halves (bin_points;
+//      resize_to_network, which also allocate and copy the grids they return);
 //   2. OpenCV: bin_points then cv::resize(INTER_LINEAR) of each view (cv::setNumThreads(1)),
 //      checked bit for bit against ours;
 //   3. the peer: tests/infer/heatmap/reference_projection.py's vectorized projection of the same
 //      points, timed inside /usr/bin/python3 (its own best and median over repeats).
-// Figures are per frame, best and median over repeats (shared machines are noisy). Targets: ours
-// <= 0.2 ms and >= 100x faster than NumPy; they are reported, not enforced.
+// Figures are per frame, best and median over repeats (shared machines are noisy); the one- and
+// two-thread runs alternate in rounds, so that both see the same machine load. Targets: ours
+// <= 0.2 ms and >= 100x faster than NumPy (medians), reported for both, not enforced.
 // Exit status 0 when the OpenCV path agrees with ours, 1 when not, 2 on a usage or setup error.
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -28,6 +32,8 @@
 #include <vector>
 
 #include <unistd.h>
+
+#include <tbb/task_arena.h>
 
 #include "infer/heatmap/heatmaps.hpp"
 
@@ -120,12 +126,35 @@ int main(int argc, char** argv) {
 
   // 1. Ours.
   HeatmapSet sink, reused;
-  const Timing ours = time_calls(repeats, [&] { project_heatmaps_into(points, stats, realization, reused); });
+  // Rounds of one-thread and two-thread frames in turn; best and median over all of each.
+  auto alternate = [&](std::vector<HeatmapThreads> modes) {
+    std::vector<std::vector<double>> ms(modes.size());
+    for (std::size_t m = 0; m < modes.size(); ++m)
+      for (int i = 0; i < 20; ++i) project_heatmaps_into(points, stats, realization, reused, {}, modes[m]);
+    constexpr int kRounds = 10;
+    for (int round = 0; round < kRounds; ++round)
+      for (std::size_t m = 0; m < modes.size(); ++m)
+        for (int i = 0; i < std::max(1, repeats / kRounds); ++i) {
+          const auto start = Clock::now();
+          project_heatmaps_into(points, stats, realization, reused, {}, modes[m]);
+          ms[m].push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+        }
+    std::vector<Timing> out;
+    for (auto& v : ms) {
+      std::sort(v.begin(), v.end());
+      out.push_back({v.front(), v[v.size() / 2]});
+    }
+    return out;
+  };
+  const std::vector<Timing> threads = alternate({HeatmapThreads::kOne, HeatmapThreads::kTwo});
+  const Timing ours = threads[0], ours2 = threads[1];
   const Timing by_value = time_calls(repeats, [&] { sink = project_heatmaps(points, stats, realization); });
   const HeatmapSet raw = bin_points(points, stats, realization);
   const Timing binning = time_calls(repeats, [&] { sink = bin_points(points, stats, realization); });
   const Timing resizing = time_calls(repeats, [&] { sink = resize_to_network(raw); });
-  const HeatmapSet reference = project_heatmaps(points, stats, realization);
+  HeatmapSet reference, reference2;
+  project_heatmaps_into(points, stats, realization, reference, {}, HeatmapThreads::kOne);
+  project_heatmaps_into(points, stats, realization, reference2, {}, HeatmapThreads::kTwo);
 
   // 2. bin_points + cv::resize.
   std::array<cv::Mat, 5> cv_out;
@@ -140,6 +169,9 @@ int main(int argc, char** argv) {
   });
   bool identical = true;
   for (std::size_t i = 0; i < kViews.size(); ++i) {
+    identical = identical && reference.views[i].values == reference2.views[i].values &&
+                std::memcmp(reference.views[i].values.data(), reference2.views[i].values.data(),
+                            sizeof(double) * reference.views[i].values.size()) == 0;
     const Grid& g = reference.views[i];
     for (int r = 0; r < g.rows; ++r)
       identical = identical && std::memcmp(cv_out[i].ptr<double>(r), &g.values[static_cast<std::size_t>(r) * g.cols],
@@ -185,28 +217,36 @@ int main(int argc, char** argv) {
 
   std::string load = "?";
   if (std::ifstream in("/proc/loadavg"); in) std::getline(in, load);
-  std::printf("radar4d_heatmap_bench: %d points, 640 x 512 image, realization max-power, one thread "
-              "(load average %s, %ld cores)\n",
-              n_points, load.substr(0, load.find(' ')).c_str(), sysconf(_SC_NPROCESSORS_ONLN));
+  std::printf("radar4d_heatmap_bench: %d points, 640 x 512 image, realization max-power "
+              "(load average %s, %ld cores, TBB arena %d threads)\n",
+              n_points, load.substr(0, load.find(' ')).c_str(), sysconf(_SC_NPROCESSORS_ONLN),
+              tbb::this_task_arena::max_concurrency());
   std::printf("  five views (binning + resize), ms per frame          best      median\n");
-  std::printf("    ours: project_heatmaps_into (storage reused)  %9.4f   %9.4f\n", ours.best_ms, ours.median_ms);
-  std::printf("    ours: project_heatmaps (new grids per frame)  %9.4f   %9.4f\n", by_value.best_ms, by_value.median_ms);
+  std::printf("    ours: project_heatmaps_into, one thread       %9.4f   %9.4f\n", ours.best_ms, ours.median_ms);
+  std::printf("    ours: project_heatmaps_into, two threads      %9.4f   %9.4f\n", ours2.best_ms, ours2.median_ms);
+  std::printf("    ours: project_heatmaps (kAuto, new grids)     %9.4f   %9.4f\n", by_value.best_ms, by_value.median_ms);
   std::printf("      of which bin_points                         %9.4f   %9.4f\n", binning.best_ms, binning.median_ms);
   std::printf("      of which resize_to_network                  %9.4f   %9.4f\n", resizing.best_ms, resizing.median_ms);
   std::printf("    bin_points + cv::resize (OpenCV %s)        %9.4f   %9.4f   %s ours bit for bit\n",
               CV_VERSION, with_cv.best_ms, with_cv.median_ms, identical ? "equals" : "DIFFERS FROM");
+  std::printf("    (the two-thread output %s the one-thread output)\n", identical ? "equals" : "or the cv::resize output DIFFERS FROM");
   if (have_peer) {
     std::printf("    NumPy reference_projection.py (peer)          %9.4f   %9.4f\n", numpy.best_ms, numpy.median_ms);
-    const double ratio = numpy.median_ms / ours.median_ms;
-    std::printf("  NumPy / ours: %.0fx (medians), %.0fx (bests);  ours / OpenCV path: %.2f (medians)\n", ratio,
-                numpy.best_ms / ours.best_ms, ours.median_ms / with_cv.median_ms);
-    std::printf("  target <= 0.2 ms per frame: %s (median %.4f ms)\n", ours.median_ms <= 0.2 ? "PASS" : "FAIL",
-                ours.median_ms);
-    std::printf("  target >= 100x NumPy:       %s (%.0fx)\n", ratio >= 100 ? "PASS" : "FAIL", ratio);
+    std::printf("  ours / OpenCV path: %.2f (one-thread medians)\n", ours.median_ms / with_cv.median_ms);
   } else {
     std::printf("  NumPy peer did not run (%s); output: %s\n", command.c_str(), peer_output.c_str());
-    std::printf("  target <= 0.2 ms per frame: %s (median %.4f ms)\n", ours.median_ms <= 0.2 ? "PASS" : "FAIL",
-                ours.median_ms);
   }
+  auto report = [&](const char* what, const Timing& t) {
+    std::printf("  %-12s target <= 0.2 ms: %s (median %.4f, best %.4f ms)", what, t.median_ms <= 0.2 ? "PASS" : "FAIL",
+                t.median_ms, t.best_ms);
+    if (have_peer) {
+      const double ratio = numpy.median_ms / t.median_ms;
+      std::printf(";  target >= 100x NumPy: %s (%.0fx medians, %.0fx bests)", ratio >= 100 ? "PASS" : "FAIL", ratio,
+                  numpy.best_ms / t.best_ms);
+    }
+    std::printf("\n");
+  };
+  report("one thread:", ours);
+  report("two threads:", ours2);
   return identical ? 0 : 1;
 }

@@ -16,6 +16,8 @@ add_library(radar4d_infer
 )
 # The heatmaps are bit-identical to OpenCV and NumPy only without fused multiply-adds.
 set_source_files_properties(heatmap/heatmaps.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# heatmaps.cpp's two-thread path (project_heatmaps_into with HeatmapThreads) uses TBB tasks.
+target_link_libraries(radar4d_infer PRIVATE TBB::tbb)
 target_include_directories(radar4d_infer SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(radar4d_infer PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(radar4d_infer PUBLIC radar4d_core nlohmann_json::nlohmann_json PRIVATE ${PCL_LIBRARIES} opencv_core opencv_imgcodecs)

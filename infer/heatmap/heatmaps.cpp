@@ -1,14 +1,21 @@
 #include "infer/heatmap/heatmaps.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
 
 namespace radar4d::infer {
 namespace {
@@ -133,64 +140,10 @@ struct Binner {
     return true;
   }
 
-  // bin() for n points at once, branch-free, two points per vector operation; possible when
-  // both spans are > 0 and every QuotientRounder has its fast path. code[i]: 0 skip, 1 use the
-  // bins, 2 (or 3) near a tie: call bin() for this point.
+  // Whether cells_vector (below) applies: both spans are > 0 and every QuotientRounder has its
+  // fast path.
   bool vectorizable() const {
     return range_span > 0 && doppler_span > 0 && azimuth.fast && elevation.fast && range.fast && doppler.fast;
-  }
-  void bin_many(const ProjectedPoint* __restrict p, int n, std::int32_t* __restrict e_out,
-                std::int32_t* __restrict a_out, std::int32_t* __restrict r_out, std::int32_t* __restrict d_out,
-                double* __restrict value_out, std::int32_t* __restrict code) const {
-    // GCC vector types: GCC 12's auto-vectorizer gives up on this loop.
-    using D2 = double __attribute__((vector_size(16)));
-    using L2 = decltype(D2{} < D2{});  // the mask type of a comparison
-    const L2 sign = L2{} | static_cast<std::int64_t>(0x8000000000000000ULL);
-    const D2 two52 = {4503599627370496.0, 4503599627370496.0};
-    auto fabs2 = [&](D2 x) { return reinterpret_cast<D2>(reinterpret_cast<L2>(x) & ~sign); };
-    auto nearest = [&](D2 q) {  // round_half_even for |q| < 2^52
-      const D2 m = (fabs2(q) + two52) - two52;
-      return reinterpret_cast<D2>(reinterpret_cast<L2>(m) | (reinterpret_cast<L2>(q) & sign));
-    };
-    // Near a tie: |q − n| ≥ 0.5 − 2^-30. Unlike the scalar QuotientRounder, |q| ≥ 2^20 is not sent
-    // to the division: such a point is outside the azimuth and elevation grids, or clamped (range
-    // above, Doppler) or skipped (range below) the same whichever integer it rounds to. NaN
-    // fails every comparison of `keep` below (nd's own test included).
-    auto unsafe = [&](D2 q, D2 nq) { return fabs2(q - nq) >= 0.5 - 0x1p-30; };
-    auto pick = [](L2 mask, D2 a, D2 b) {
-      return reinterpret_cast<D2>((mask & reinterpret_cast<L2>(a)) | (~mask & reinterpret_cast<L2>(b)));
-    };
-    const double ia = azimuth.inverse, ie = elevation.inverse, ir = range.inverse, id = doppler.inverse;
-    const D2 zero = {0.0, 0.0};
-    int i = 0;
-    for (; i + 1 < n; i += 2) {
-      const ProjectedPoint& p0 = p[i];
-      const ProjectedPoint& p1 = p[i + 1];
-      const D2 u = {p0.u_px, p1.u_px}, v = {p0.v_px, p1.v_px};
-      const D2 range_m = {p0.range_m, p1.range_m}, doppler_mps = {p0.doppler_mps, p1.doppler_mps};
-      const D2 val = rcs ? D2{p0.rcs_dbsm, p1.rcs_dbsm} : D2{p0.power_db, p1.power_db};
-      const D2 qa = (u * static_cast<double>(kAzimuthBins - 1)) * ia;
-      const D2 qe = (v * static_cast<double>(kElevationBins - 1)) * ie;
-      const D2 qr = ((range_m - range_min) * static_cast<double>(kRangeBins - 1)) * ir;
-      const D2 qd = ((doppler_mps - doppler_min) * static_cast<double>(kDopplerBins - 1)) * id;
-      const D2 value = val - value_min;
-      const D2 na = nearest(qa), ne = nearest(qe), nr = nearest(qr), nd = nearest(qd);
-      const L2 exact = unsafe(qa, na) | unsafe(qe, ne) | unsafe(qr, nr) | unsafe(qd, nd);
-      const L2 keep = (na >= 0.0) & (na <= kAzimuthBins - 1.0) & (ne >= 0.0) & (ne <= kElevationBins - 1.0) &
-                      (nr >= 0.0) & (nd == nd) & (value >= 0.0) & ~exact;
-      const D2 r = pick(nr > kRangeBins - 1.0, D2{kRangeBins - 1.0, kRangeBins - 1.0}, nr);
-      const D2 d = pick(nd < 0.0, zero, pick(nd > kDopplerBins - 1.0, D2{kDopplerBins - 1.0, kDopplerBins - 1.0}, nd));
-      const D2 sa = pick(keep, na, zero), se = pick(keep, ne, zero), sr = pick(keep, r, zero), sd = pick(keep, d, zero);
-      for (int k = 0; k < 2; ++k) {
-        a_out[i + k] = static_cast<std::int32_t>(sa[k]);
-        e_out[i + k] = static_cast<std::int32_t>(se[k]);
-        r_out[i + k] = static_cast<std::int32_t>(sr[k]);
-        d_out[i + k] = static_cast<std::int32_t>(sd[k]);
-        value_out[i + k] = value[k];
-        code[i + k] = static_cast<std::int32_t>((exact[k] & 2) | (keep[k] & 1));
-      }
-    }
-    for (; i < n; ++i) code[i] = 2;  // an odd last point: the scalar path
   }
 };
 
@@ -200,6 +153,17 @@ constexpr std::size_t kEdSize = static_cast<std::size_t>(kElevationBins) * kDopp
 constexpr std::size_t kRaSize = static_cast<std::size_t>(kRangeBins) * kAzimuthBins;
 constexpr std::size_t kDaSize = static_cast<std::size_t>(kDopplerBins) * kAzimuthBins;
 constexpr std::array<std::size_t, 5> kRawSizes = {kEaSize, kErSize, kEdSize, kRaSize, kDaSize};
+// Where each view starts in RawViews::cells, and the extra "trash" cells after the five views
+// that a skipped point's updates go to (so the update loop has no branch; nothing reads them):
+// one for EA, ER and ED, another, a cache line away, for RA and DA, as the two-thread path
+// updates these two groups at the same time.
+constexpr std::array<std::int32_t, 5> kRawOffsets = {
+    0, static_cast<std::int32_t>(kEaSize), static_cast<std::int32_t>(kEaSize + kErSize),
+    static_cast<std::int32_t>(kEaSize + kErSize + kEdSize),
+    static_cast<std::int32_t>(kEaSize + kErSize + kEdSize + kRaSize)};
+constexpr std::int32_t kTrash = static_cast<std::int32_t>(kEaSize + kErSize + kEdSize + kRaSize + kDaSize);
+constexpr std::array<std::int32_t, 5> kTrashOf = {kTrash, kTrash, kTrash, kTrash + 8, kTrash + 8};
+constexpr std::size_t kCellCount = static_cast<std::size_t>(kTrash) + 16;
 // The views whose columns (azimuth) change size are stored with row pairs interleaved
 // (element (y, x) at ((y / 2) · cols + x) · 2 + y % 2), so the horizontal pass computes two
 // rows per vector operation; ER and ED are row-major.
@@ -210,7 +174,8 @@ inline std::size_t interleaved_index(std::size_t row, std::size_t col, std::size
   return ((row >> 1) * cols + col) * 2 + (row & 1);
 }
 
-// The five raw views in one block (View order), plus per-cell counts for the mean.
+// The five raw views in one block (View order) plus the trash cell, and per-cell counts for the
+// mean.
 struct RawViews {
   std::vector<double> cells;
   std::vector<std::uint32_t> counts;
@@ -219,15 +184,11 @@ struct RawViews {
   bool finite = true;  // every cell is finite (else the resize takes the full exact path)
 
   RawViews() {
-    std::size_t total = 0;
-    for (std::size_t s : kRawSizes) total += s;
-    cells.assign(total, 0.0);
-    counts.assign(total, 0);
-    std::size_t at = 0;
+    cells.assign(kCellCount, 0.0);
+    counts.assign(kCellCount, 0);
     for (std::size_t i = 0; i < 5; ++i) {
-      view[i] = cells.data() + at;
-      count[i] = counts.data() + at;
-      at += kRawSizes[i];
+      view[i] = cells.data() + kRawOffsets[i];
+      count[i] = counts.data() + kRawOffsets[i];
     }
   }
 
@@ -254,88 +215,260 @@ struct RawViews {
   }
 };
 
-// One point into the five views; mode 0 max, 1 sum, 2 sum and count (for the mean).
-inline void update_cells(int mode, double* __restrict ea, double* __restrict er, double* __restrict ed,
-                         double* __restrict ra, double* __restrict da, const std::array<std::uint32_t*, 5>& count,
-                         const Bins& b) {
-  const std::size_t i_ea = interleaved_index(b.e, b.a, kAzimuthBins);
-  const std::size_t i_er = static_cast<std::size_t>(b.e) * kRangeBins + b.r;
-  const std::size_t i_ed = static_cast<std::size_t>(b.e) * kDopplerBins + b.d;
-  const std::size_t i_ra = interleaved_index(b.r, b.a, kAzimuthBins);
-  const std::size_t i_da = interleaved_index(b.d, b.a, kAzimuthBins);
-  const double v = b.value;
-  if (mode == 0) {
-    // cell = max(cell, value): the cell is kept when they compare equal, as Python's max does.
-    ea[i_ea] = ea[i_ea] < v ? v : ea[i_ea];
-    er[i_er] = er[i_er] < v ? v : er[i_er];
-    ed[i_ed] = ed[i_ed] < v ? v : ed[i_ed];
-    ra[i_ra] = ra[i_ra] < v ? v : ra[i_ra];
-    da[i_da] = da[i_da] < v ? v : da[i_da];
-    return;
+// The binning runs in two steps: first every point's five cell indices (into RawViews::cells,
+// kTrash for a skipped point) and its value, vectorized; then the cell updates, in point order
+// per view (so sums add in the spec's order). The split makes the updates a short branch-free
+// loop, and lets the two-thread path share the first step and split the second by views.
+struct PointCells {
+  std::array<std::vector<std::int32_t>, 5> index;  // per view
+  std::vector<double> value;
+  double largest = 0;  // the largest value of a kept point (for the finiteness test)
+
+  void resize(std::size_t n) {
+    if (value.size() >= n) return;
+    for (auto& v : index) v.resize(n);
+    value.resize(n);
   }
-  ea[i_ea] += v;
-  er[i_er] += v;
-  ed[i_ed] += v;
-  ra[i_ra] += v;
-  da[i_da] += v;
-  if (mode == 2) {
-    ++count[0][i_ea];
-    ++count[1][i_er];
-    ++count[2][i_ed];
-    ++count[3][i_ra];
-    ++count[4][i_da];
+};
+
+// The five cell indices of one point's bins.
+inline void store_cells(const Bins& b, PointCells& pc, std::size_t i) {
+  pc.index[0][i] = kRawOffsets[0] + static_cast<std::int32_t>(interleaved_index(b.e, b.a, kAzimuthBins));
+  pc.index[1][i] = kRawOffsets[1] + b.e * kRangeBins + b.r;
+  pc.index[2][i] = kRawOffsets[2] + b.e * kDopplerBins + b.d;
+  pc.index[3][i] = kRawOffsets[3] + static_cast<std::int32_t>(interleaved_index(b.r, b.a, kAzimuthBins));
+  pc.index[4][i] = kRawOffsets[4] + static_cast<std::int32_t>(interleaved_index(b.d, b.a, kAzimuthBins));
+  pc.value[i] = b.value;
+}
+
+// Points [begin, end) through the scalar Binner::bin.
+void cells_scalar(const Binner& binner, const ProjectedPoint* p, std::size_t begin, std::size_t end, PointCells& pc,
+                  double& largest) {
+  Bins b{};
+  for (std::size_t i = begin; i < end; ++i) {
+    if (binner.bin(p[i], b)) {
+      store_cells(b, pc, i);
+      largest = largest < b.value ? b.value : largest;
+    } else {
+      for (std::size_t k = 0; k < 5; ++k) pc.index[k][i] = kTrashOf[k];
+      pc.value[i] = 0;
+    }
   }
 }
 
-// Bins the frame into `raw` (which it clears first).
-void bin_into(std::span<const ProjectedPoint> points, const PointStatistics& stats, Realization realization,
-              ImageSize image, RawViews& raw) {
-  const Binner binner(stats, realization, image);
-  std::memset(raw.cells.data(), 0, sizeof(double) * raw.cells.size());
-  double* const ea = raw.view[0];
-  double* const er = raw.view[1];
-  double* const ed = raw.view[2];
-  double* const ra = raw.view[3];
-  double* const da = raw.view[4];
-  const bool is_max = realization == Realization::kMaxPower || realization == Realization::kMaxRcs;
-  const bool is_mean = realization == Realization::kMeanPower || realization == Realization::kMeanRcs;
-  if (is_mean) std::memset(raw.counts.data(), 0, sizeof(std::uint32_t) * raw.counts.size());
+// Binner::bin for W points per step, branch-free (GCC vector types: GCC 12's auto-vectorizer
+// gives up on this loop); possible when Binner::vectorizable(). The same IEEE operations as
+// bin() in every lane (no FMA: the file is compiled with -ffp-contract=off and the AVX2 variant
+// does not enable FMA), so the results do not depend on the vector width. Points near a tie go
+// to bin(). Always inlined, so that it is compiled for the instruction set of its caller
+// (cells_sse2 or cells_avx2 below).
+// W lanes of each type (a `using` alias drops a dependent vector_size; a typedef keeps it).
+template <int W>
+struct Lanes {
+  typedef double D __attribute__((vector_size(8 * W)));
+  typedef std::int64_t L __attribute__((vector_size(8 * W)));  // the mask type of a D comparison
+  typedef float F __attribute__((vector_size(4 * W)));
+  typedef std::int32_t I __attribute__((vector_size(4 * W)));
+};
 
-  double largest = 0;
-  const int mode = is_max ? 0 : (is_mean ? 2 : 1);
-  Bins b{};
-  if (!binner.vectorizable()) {
-    for (const ProjectedPoint& p : points)
-      if (binner.bin(p, b)) {
-        update_cells(mode, ea, er, ed, ra, da, raw.count, b);
-        largest = largest < b.value ? b.value : largest;
-      }
-  } else {
-    // In blocks: the bins of a block at once (vectorized), then the cell updates in point order.
-    constexpr int kBlock = 256;
-    alignas(16) std::int32_t e[kBlock], a[kBlock], r[kBlock], d[kBlock], code[kBlock];
-    alignas(16) double value[kBlock];
-    for (std::size_t start = 0; start < points.size(); start += kBlock) {
-      const int n = static_cast<int>(std::min<std::size_t>(kBlock, points.size() - start));
-      binner.bin_many(points.data() + start, n, e, a, r, d, value, code);
-      for (int i = 0; i < n; ++i)
-        if (code[i] == 1) largest = largest < value[i] ? value[i] : largest;
-      for (int i = 0; i < n; ++i) {
-        if (code[i] == 1) {
-          update_cells(mode, ea, er, ed, ra, da, raw.count, Bins{e[i], a[i], r[i], d[i], value[i]});
-        } else if (code[i] >= 2 && binner.bin(points[start + static_cast<std::size_t>(i)], b)) {
-          update_cells(mode, ea, er, ed, ra, da, raw.count, b);
-          largest = largest < b.value ? b.value : largest;
-        }
+// (GCC warns, at the end of the file, that 32-byte vector values change the ABI of functions
+// compiled without AVX; these are only ever inlined, so no such call exists.)
+#pragma GCC diagnostic ignored "-Wpsabi"
+template <int W>
+[[gnu::always_inline]] inline void cells_vector(const Binner& bn, const ProjectedPoint* __restrict p,
+                                                std::size_t begin, std::size_t end, PointCells& pc, double& largest) {
+  using D = typename Lanes<W>::D;
+  using L = typename Lanes<W>::L;
+  using F = typename Lanes<W>::F;
+  using I = typename Lanes<W>::I;
+  const L sign = L{} | static_cast<std::int64_t>(0x8000000000000000ULL);
+  const D magic = D{} + 6755399441055744.0;  // 1.5 · 2^52
+  const D zero = D{};
+  const double ia = bn.azimuth.inverse, ie = bn.elevation.inverse, ir = bn.range.inverse, id = bn.doppler.inverse;
+  const double range_min = bn.range_min, doppler_min = bn.doppler_min, value_min = bn.value_min;
+  const bool rcs = bn.rcs;
+  std::int32_t* __restrict const out_ea = pc.index[0].data();
+  std::int32_t* __restrict const out_er = pc.index[1].data();
+  std::int32_t* __restrict const out_ed = pc.index[2].data();
+  std::int32_t* __restrict const out_ra = pc.index[3].data();
+  std::int32_t* __restrict const out_da = pc.index[4].data();
+  double* __restrict const out_value = pc.value.data();
+  D top = zero;  // lane-wise largest kept value
+  std::size_t i = begin;
+  for (; i + W <= end; i += W) {
+    // (Element by element: an AVX2 gather per field measured twice as slow here.)
+    F fu, fv, fr, fd, fval;
+    for (int k = 0; k < W; ++k) {
+      const ProjectedPoint& q = p[i + k];
+      fu[k] = q.u_px;
+      fv[k] = q.v_px;
+      fr[k] = q.range_m;
+      fd[k] = q.doppler_mps;
+      fval[k] = rcs ? q.rcs_dbsm : q.power_db;
+    }
+    // float → double is exact, as static_cast<double> in bin().
+    const D u = __builtin_convertvector(fu, D), v = __builtin_convertvector(fv, D);
+    const D range_m = __builtin_convertvector(fr, D), doppler_mps = __builtin_convertvector(fd, D);
+    const D value = __builtin_convertvector(fval, D) - value_min;
+    const D qa = (u * static_cast<double>(kAzimuthBins - 1)) * ia;
+    const D qe = (v * static_cast<double>(kElevationBins - 1)) * ie;
+    const D qr = ((range_m - range_min) * static_cast<double>(kRangeBins - 1)) * ir;
+    const D qd = ((doppler_mps - doppler_min) * static_cast<double>(kDopplerBins - 1)) * id;
+    auto fabs_ = [&](D x) __attribute__((always_inline)) { return reinterpret_cast<D>(reinterpret_cast<L>(x) & ~sign); };
+    // round_half_even for |q| < 2^51: q + 1.5 · 2^52 lies in [2^52, 2^53), where the spacing of
+    // doubles is 1. It differs from round_half_even only in giving +0 instead of −0 for
+    // q ∈ [−0.5, −0], which bins, compares and converts the same. For larger |q| the result is
+    // still at least 2^50 in magnitude with q's sign: out of the grids, clamped or skipped, as
+    // below; or near a tie, and then bin() decides.
+    auto nearest = [&](D q) __attribute__((always_inline)) { return (q + magic) - magic; };
+    // Near a tie: |q − n| ≥ 0.5 − 2^-30 (QuotientRounder). Unlike the scalar QuotientRounder,
+    // |q| ≥ 2^20 is not sent to the division: such a point is outside the azimuth and elevation
+    // grids, or clamped (range above, Doppler) or skipped (range below) the same whichever
+    // integer it rounds to. NaN fails every comparison of `keep` below (nd's own test included).
+    auto unsafe = [&](D q, D nq) __attribute__((always_inline)) { return fabs_(q - nq) >= 0.5 - 0x1p-30; };
+    auto pick = [](L mask, D a, D b) __attribute__((always_inline)) {
+      return reinterpret_cast<D>((mask & reinterpret_cast<L>(a)) | (~mask & reinterpret_cast<L>(b)));
+    };
+    const D na = nearest(qa), ne = nearest(qe), nr = nearest(qr), nd = nearest(qd);
+    const L exact = unsafe(qa, na) | unsafe(qe, ne) | unsafe(qr, nr) | unsafe(qd, nd);
+    const L keep = (na >= 0.0) & (na <= kAzimuthBins - 1.0) & (ne >= 0.0) & (ne <= kElevationBins - 1.0) &
+                   (nr >= 0.0) & (nd == nd) & (value >= 0.0) & ~exact;
+    const D r = pick(nr > kRangeBins - 1.0, zero + (kRangeBins - 1.0), nr);
+    const D d = pick(nd < 0.0, zero, pick(nd > kDopplerBins - 1.0, zero + (kDopplerBins - 1.0), nd));
+    // Bins of skipped lanes are 0 (in range for the integer conversion), their cells the trash.
+    const I a_i = __builtin_convertvector(pick(keep, na, zero), I);
+    const I e_i = __builtin_convertvector(pick(keep, ne, zero), I);
+    const I r_i = __builtin_convertvector(pick(keep, r, zero), I);
+    const I d_i = __builtin_convertvector(pick(keep, d, zero), I);
+    const I keep_i = __builtin_convertvector(keep, I);  // −1 or 0
+    auto cell = [&](I index, std::size_t view) __attribute__((always_inline)) {
+      return ((index + kRawOffsets[view]) & keep_i) | (kTrashOf[view] & ~keep_i);
+    };
+    auto interleaved = [](I row, I col) __attribute__((always_inline)) {
+      return (((row >> 1) * kAzimuthBins + col) << 1) + (row & 1);
+    };
+    const I c_ea = cell(interleaved(e_i, a_i), 0);
+    const I c_er = cell(e_i * kRangeBins + r_i, 1);
+    const I c_ed = cell(e_i * kDopplerBins + d_i, 2);
+    const I c_ra = cell(interleaved(r_i, a_i), 3);
+    const I c_da = cell(interleaved(d_i, a_i), 4);
+    std::memcpy(out_ea + i, &c_ea, sizeof c_ea);
+    std::memcpy(out_er + i, &c_er, sizeof c_er);
+    std::memcpy(out_ed + i, &c_ed, sizeof c_ed);
+    std::memcpy(out_ra + i, &c_ra, sizeof c_ra);
+    std::memcpy(out_da + i, &c_da, sizeof c_da);
+    std::memcpy(out_value + i, &value, sizeof value);
+    top = pick(keep & (top < value), value, top);
+    bool any_exact = false;
+    for (int k = 0; k < W; ++k) any_exact |= exact[k] != 0;
+    if (__builtin_expect(any_exact, 0)) {
+      for (int k = 0; k < W; ++k)
+        if (exact[k] != 0) cells_scalar(bn, p, i + k, i + k + 1, pc, largest);
+    }
+  }
+  for (int k = 0; k < W; ++k) largest = largest < top[k] ? top[k] : largest;
+  cells_scalar(bn, p, i, end, pc, largest);  // the last < W points
+}
+
+// The vector kernel compiled twice: for the baseline x86-64 instruction set (SSE2) and for AVX2,
+// chosen at run time. Both compute the same bits (IEEE add, multiply, compare and conversion,
+// no FMA), so the output does not depend on the machine.
+void cells_sse2(const Binner& bn, const ProjectedPoint* p, std::size_t begin, std::size_t end, PointCells& pc,
+                double& largest) {
+  cells_vector<4>(bn, p, begin, end, pc, largest);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define RADAR4D_HEATMAP_AVX2 1
+std::atomic<bool> force_baseline{false};  // use_baseline_kernels_for_testing
+
+__attribute__((target("avx2"))) void cells_avx2(const Binner& bn, const ProjectedPoint* p, std::size_t begin,
+                                                 std::size_t end, PointCells& pc, double& largest) {
+  cells_vector<4>(bn, p, begin, end, pc, largest);
+}
+
+bool have_avx2() {
+  static const bool yes = __builtin_cpu_supports("avx2");
+  return yes && !force_baseline.load(std::memory_order_relaxed);
+}
+#endif
+
+// The cells of points [begin, end); `largest` is raised to their largest kept value.
+void compute_cells(const Binner& binner, std::span<const ProjectedPoint> points, std::size_t begin, std::size_t end,
+                   PointCells& pc, double& largest) {
+  if (!binner.vectorizable()) return cells_scalar(binner, points.data(), begin, end, pc, largest);
+#ifdef RADAR4D_HEATMAP_AVX2
+  if (have_avx2()) return cells_avx2(binner, points.data(), begin, end, pc, largest);
+#endif
+  cells_sse2(binner, points.data(), begin, end, pc, largest);
+}
+
+// The cell updates of views [first, first + count) for all points, in point order; mode 0 max,
+// 1 sum, 2 sum and count (for the mean).
+template <int kMode, int kFirst, int kCount>
+void update_views(RawViews& raw, const PointCells& pc, std::size_t n) {
+  double* __restrict const cells = raw.cells.data();
+  std::uint32_t* __restrict const counts = raw.counts.data();
+  const std::int32_t* idx[kCount];
+  for (int k = 0; k < kCount; ++k) idx[k] = pc.index[kFirst + k].data();
+  const double* const value = pc.value.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = value[i];
+#pragma GCC unroll 5
+    for (int k = 0; k < kCount; ++k) {
+      double& c = cells[idx[k][i]];
+      if constexpr (kMode == 0) {
+        c = c < v ? v : c;  // the cell is kept when they compare equal, as Python's max does
+      } else {
+        c += v;
+        if constexpr (kMode == 2) ++counts[idx[k][i]];
       }
     }
   }
-  if (is_mean) {
-    for (std::size_t i = 0; i < raw.cells.size(); ++i)
-      if (raw.counts[i] != 0) raw.cells[i] /= static_cast<double>(raw.counts[i]);
-  }
-  // Values are >= 0, so the cells are finite when no sum can reach the largest double.
-  raw.finite = largest <= 1e300 && points.size() < 10'000'000;
+}
+
+template <int kFirst, int kCount>
+void update_views(int mode, RawViews& raw, const PointCells& pc, std::size_t n) {
+  if (mode == 0) update_views<0, kFirst, kCount>(raw, pc, n);
+  else if (mode == 1) update_views<1, kFirst, kCount>(raw, pc, n);
+  else update_views<2, kFirst, kCount>(raw, pc, n);
+}
+
+// The mean: views [first, first + count) divided by their counts.
+void divide_by_counts(RawViews& raw, int first, int count) {
+  const std::size_t begin = static_cast<std::size_t>(kRawOffsets[first]);
+  const std::size_t end = first + count < 5 ? static_cast<std::size_t>(kRawOffsets[first + count]) : kRawSizes[4] + kRawOffsets[4];
+  for (std::size_t i = begin; i < end; ++i)
+    if (raw.counts[i] != 0) raw.cells[i] /= static_cast<double>(raw.counts[i]);
+}
+
+int update_mode(Realization realization) {
+  const bool is_max = realization == Realization::kMaxPower || realization == Realization::kMaxRcs;
+  const bool is_mean = realization == Realization::kMeanPower || realization == Realization::kMeanRcs;
+  return is_max ? 0 : (is_mean ? 2 : 1);
+}
+
+// Values are >= 0, so the cells are finite when no sum can reach the largest double.
+bool sums_finite(double largest, std::size_t n) { return largest <= 1e300 && n < 10'000'000; }
+
+// Clears cells [begin, end) of `raw` (and their counts for the mean).
+void clear(RawViews& raw, int mode, std::size_t begin = 0, std::size_t end = kCellCount) {
+  std::memset(raw.cells.data() + begin, 0, sizeof(double) * (end - begin));
+  if (mode == 2) std::memset(raw.counts.data() + begin, 0, sizeof(std::uint32_t) * (end - begin));
+}
+
+// Bins the frame into `raw` (which it clears first), one thread.
+void bin_into(std::span<const ProjectedPoint> points, const PointStatistics& stats, Realization realization,
+              ImageSize image, RawViews& raw, PointCells& pc) {
+  const Binner binner(stats, realization, image);
+  const int mode = update_mode(realization);
+  clear(raw, mode);
+  pc.resize(points.size());
+  double largest = 0;
+  compute_cells(binner, points, 0, points.size(), pc, largest);
+  update_views<0, 5>(mode, raw, pc, points.size());
+  if (mode == 2) divide_by_counts(raw, 0, 5);
+  raw.finite = sums_finite(largest, points.size());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -521,6 +654,75 @@ void horizontal_row_pairs(const double* __restrict interleaved, int pairs, const
   }
 }
 
+#ifdef RADAR4D_HEATMAP_AVX2
+// horizontal_row_pairs for AVX2, four rows (two pairs) per step: each vector holds the four rows
+// at one source column, S[s]·w0 + S[s+1]·w1 gives the four rows at one destination column (the
+// same multiply and add per value as the scalar pass), and a 4 × 4 transpose turns four such
+// columns into four row stores. Columns from copy_from on and any odd last pair take
+// horizontal_row_pairs.
+__attribute__((target("avx2"))) void horizontal_row_pairs_avx2(const double* __restrict interleaved, int pairs,
+                                                                const AxisTable& t, double* __restrict out,
+                                                                int out_stride) {
+  const int* const offset = t.offset.data();
+  const double* const w0 = t.w0.data();
+  const double* const w1 = t.w1.data();
+  const int copy_from = t.copy_from, dst = t.dst, src = t.src;
+  const int vector_end = copy_from & ~3;
+  int pair = 0;
+  for (; pair + 1 < pairs; pair += 2) {
+    const double* const p = interleaved + static_cast<std::size_t>(pair) * src * 2;
+    const double* const q = p + static_cast<std::size_t>(src) * 2;
+    double* const o0 = out + static_cast<std::size_t>(2 * pair) * out_stride;
+    double* const o1 = o0 + out_stride;
+    double* const o2 = o1 + out_stride;
+    double* const o3 = o2 + out_stride;
+    // The four rows at dx (a macro: a lambda would not be compiled for AVX2).
+#define RADAR4D_COLUMN(dx)                                                                             \
+  _mm256_add_pd(_mm256_mul_pd(_mm256_loadu2_m128d(q + 2 * offset[dx], p + 2 * offset[dx]), _mm256_set1_pd(w0[dx])), \
+                _mm256_mul_pd(_mm256_loadu2_m128d(q + 2 * offset[dx] + 2, p + 2 * offset[dx] + 2),         \
+                              _mm256_set1_pd(w1[dx])))
+    int dx = 0;
+    for (; dx < vector_end; dx += 4) {
+      const __m256d r0 = RADAR4D_COLUMN(dx), r1 = RADAR4D_COLUMN(dx + 1);
+      const __m256d r2 = RADAR4D_COLUMN(dx + 2), r3 = RADAR4D_COLUMN(dx + 3);
+      const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+      const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+      _mm256_storeu_pd(o0 + dx, _mm256_permute2f128_pd(t0, t2, 0x20));
+      _mm256_storeu_pd(o1 + dx, _mm256_permute2f128_pd(t1, t3, 0x20));
+      _mm256_storeu_pd(o2 + dx, _mm256_permute2f128_pd(t0, t2, 0x31));
+      _mm256_storeu_pd(o3 + dx, _mm256_permute2f128_pd(t1, t3, 0x31));
+    }
+    for (; dx < copy_from; ++dx) {
+      alignas(32) double r[4];
+      _mm256_store_pd(r, RADAR4D_COLUMN(dx));
+      o0[dx] = r[0];
+      o1[dx] = r[1];
+      o2[dx] = r[2];
+      o3[dx] = r[3];
+    }
+    for (; dx < dst; ++dx) {
+      const int s0 = 2 * offset[dx];
+      o0[dx] = p[s0];
+      o1[dx] = p[s0 + 1];
+      o2[dx] = q[s0];
+      o3[dx] = q[s0 + 1];
+    }
+  }
+#undef RADAR4D_COLUMN
+  if (pair < pairs)
+    horizontal_row_pairs(interleaved + static_cast<std::size_t>(pair) * src * 2, pairs - pair, t,
+                         out + static_cast<std::size_t>(2 * pair) * out_stride, out_stride);
+}
+#endif
+
+// The horizontal pass of row pairs with the kernel the CPU runs best.
+void horizontal_row_pairs_best(const double* interleaved, int pairs, const AxisTable& t, double* out, int out_stride) {
+#ifdef RADAR4D_HEATMAP_AVX2
+  if (have_avx2()) return horizontal_row_pairs_avx2(interleaved, pairs, t, out, out_stride);
+#endif
+  horizontal_row_pairs(interleaved, pairs, t, out, out_stride);
+}
+
 // The tables of the network's sizes, computed once per process.
 const AxisTable& cached_horizontal(int src, int dst) {
   static const AxisTable t44 = horizontal_table(kAzimuthBins, 128);
@@ -579,37 +781,114 @@ void prepare(Grid& g, GridShape shape) {
     g = Grid(shape.rows, shape.cols);
 }
 
-// All five raw views to the network's sizes. Finite grids take the fast path (the skipped
-// identity passes and the two-row horizontal kernel); others are de-interleaved and go through
-// resize_exact with both passes.
-void resize_raw(const RawViews& raw, HeatmapSet& out, std::vector<double>& scratch) {
-  for (std::size_t i = 0; i < kViews.size(); ++i) {
-    const View view = kViews[i];
-    const GridShape from = raw_shape(view);
-    const GridShape to = network_shape(view);
-    prepare(out.views[i], to);
-    double* const dst = out.views[i].values.data();
-    const AxisTable& h = cached_horizontal(from.cols, to.cols);
-    const AxisTable& v = cached_vertical(from.rows, to.rows);
-    if (!raw.finite) {
-      Grid row_major;
-      raw.copy_out(i, row_major);
-      resize_exact(row_major.values.data(), from.rows, from.cols, dst, to.rows, to.cols, h, v, scratch, false);
-      continue;
-    }
-    if (kInterleaved[i] && from.rows == to.rows) {  // RA, DA: the horizontal pass only
-      horizontal_row_pairs(raw.view[i], from.rows / 2, h, dst, to.cols);
-    } else if (kInterleaved[i]) {  // EA: both passes
-      scratch.resize(static_cast<std::size_t>(from.rows) * to.cols);
-      horizontal_row_pairs(raw.view[i], from.rows / 2, h, scratch.data(), to.cols);
-      for (int dy = 0; dy < to.rows; ++dy)
-        vertical_row(scratch.data() + static_cast<std::size_t>(v.row0[dy]) * to.cols,
-                     scratch.data() + static_cast<std::size_t>(v.row1[dy]) * to.cols, v.w0[dy], v.w1[dy],
-                     dst + static_cast<std::size_t>(dy) * to.cols, to.cols);
-    } else {  // ER, ED: the vertical pass only
-      resize_exact(raw.view[i], from.rows, from.cols, dst, to.rows, to.cols, h, v, scratch, true);
-    }
+// Raw view i to its network size. Finite grids take the fast path (the skipped identity passes
+// and the two-row horizontal kernel); others are de-interleaved and go through resize_exact with
+// both passes.
+void resize_view(const RawViews& raw, std::size_t i, HeatmapSet& out, std::vector<double>& scratch) {
+  const View view = kViews[i];
+  const GridShape from = raw_shape(view);
+  const GridShape to = network_shape(view);
+  prepare(out.views[i], to);
+  double* const dst = out.views[i].values.data();
+  const AxisTable& h = cached_horizontal(from.cols, to.cols);
+  const AxisTable& v = cached_vertical(from.rows, to.rows);
+  if (!raw.finite) {
+    Grid row_major;
+    raw.copy_out(i, row_major);
+    resize_exact(row_major.values.data(), from.rows, from.cols, dst, to.rows, to.cols, h, v, scratch, false);
+    return;
   }
+  if (kInterleaved[i] && from.rows == to.rows) {  // RA, DA: the horizontal pass only
+    horizontal_row_pairs_best(raw.view[i], from.rows / 2, h, dst, to.cols);
+  } else if (kInterleaved[i]) {  // EA: both passes
+    scratch.resize(static_cast<std::size_t>(from.rows) * to.cols);
+    horizontal_row_pairs_best(raw.view[i], from.rows / 2, h, scratch.data(), to.cols);
+    for (int dy = 0; dy < to.rows; ++dy)
+      vertical_row(scratch.data() + static_cast<std::size_t>(v.row0[dy]) * to.cols,
+                   scratch.data() + static_cast<std::size_t>(v.row1[dy]) * to.cols, v.w0[dy], v.w1[dy],
+                   dst + static_cast<std::size_t>(dy) * to.cols, to.cols);
+  } else {  // ER, ED: the vertical pass only
+    resize_exact(raw.view[i], from.rows, from.cols, dst, to.rows, to.cols, h, v, scratch, true);
+  }
+}
+
+#ifdef RADAR4D_HEATMAP_AVX2
+// resize_view with everything it calls inlined and compiled for AVX2 (four doubles per vector
+// operation in the vertical pass). IEEE multiply and add in either, never fused: the same bits.
+__attribute__((target("avx2"), flatten)) void resize_view_avx2(const RawViews& raw, std::size_t i, HeatmapSet& out,
+                                                                std::vector<double>& scratch) {
+  resize_view(raw, i, out, scratch);
+}
+#endif
+
+// resize_view with the kernels the CPU runs best.
+void resize_view_best(const RawViews& raw, std::size_t i, HeatmapSet& out, std::vector<double>& scratch) {
+#ifdef RADAR4D_HEATMAP_AVX2
+  if (have_avx2()) return resize_view_avx2(raw, i, out, scratch);
+#endif
+  resize_view(raw, i, out, scratch);
+}
+
+// All five raw views to the network's sizes.
+void resize_raw(const RawViews& raw, HeatmapSet& out, std::vector<double>& scratch) {
+  for (std::size_t i = 0; i < kViews.size(); ++i) resize_view_best(raw, i, out, scratch);
+}
+
+// The per-thread storage of project_heatmaps_into (reused from frame to frame).
+struct ProjectionScratch {
+  RawViews raw;
+  PointCells cells;
+  std::array<std::vector<double>, 2> resize;  // one per view group
+};
+
+// bin_into then resize_raw, one thread.
+void project_one_thread(std::span<const ProjectedPoint> points, const PointStatistics& stats, Realization realization,
+                        HeatmapSet& out, ImageSize image, ProjectionScratch& s) {
+  bin_into(points, stats, realization, image, s.raw, s.cells);
+  resize_raw(s.raw, out, s.resize[0]);
+}
+
+// The same on two threads, in two steps of two tasks each (every cell gets the same operations
+// in the same order as on one thread, so the output is the same bits):
+//   1. the cell indices of the first and of the second half of the points (each task also
+//      clears one view group's cells);
+//   2. group A (EA, ER, ED: 81920 output values) and group B (RA, DA: 65536) each update their
+//      cells in point order, divide for the mean, and resize. The groups write disjoint cells
+//      (their trash cells too) and disjoint grids.
+// Run in an isolated region: a thread waiting here takes no unrelated TBB task (which could be
+// another frame's projection using this thread's ProjectionScratch).
+void project_two_threads(std::span<const ProjectedPoint> points, const PointStatistics& stats,
+                         Realization realization, HeatmapSet& out, ImageSize image, ProjectionScratch& s) {
+  const Binner binner(stats, realization, image);
+  const int mode = update_mode(realization);
+  const std::size_t n = points.size();
+  s.cells.resize(n);
+  const std::size_t half = (n / 2) & ~std::size_t{7};  // keep the first task's vector steps whole
+  const std::size_t group_b = static_cast<std::size_t>(kRawOffsets[3]);
+  double largest_a = 0, largest_b = 0;
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_invoke(
+        [&] {
+          clear(s.raw, mode, 0, group_b);
+          compute_cells(binner, points, 0, half, s.cells, largest_a);
+        },
+        [&] {
+          clear(s.raw, mode, group_b, kCellCount);
+          compute_cells(binner, points, half, n, s.cells, largest_b);
+        });
+    s.raw.finite = sums_finite(std::max(largest_a, largest_b), n);
+    tbb::parallel_invoke(
+        [&] {
+          update_views<0, 3>(mode, s.raw, s.cells, n);
+          if (mode == 2) divide_by_counts(s.raw, 0, 3);
+          for (std::size_t i = 0; i < 3; ++i) resize_view_best(s.raw, i, out, s.resize[0]);
+        },
+        [&] {
+          update_views<3, 2>(mode, s.raw, s.cells, n);
+          if (mode == 2) divide_by_counts(s.raw, 3, 2);
+          for (std::size_t i = 3; i < 5; ++i) resize_view_best(s.raw, i, out, s.resize[1]);
+        });
+  });
 }
 
 }  // namespace
@@ -723,7 +1002,8 @@ GridShape network_shape(View view) {
 HeatmapSet bin_points(std::span<const ProjectedPoint> points, const PointStatistics& stats, Realization realization,
                       ImageSize image) {
   thread_local RawViews raw;
-  bin_into(points, stats, realization, image, raw);
+  thread_local PointCells cells;
+  bin_into(points, stats, realization, image, raw, cells);
   HeatmapSet out;
   for (std::size_t i = 0; i < kViews.size(); ++i) raw.copy_out(i, out.views[i]);
   return out;
@@ -752,10 +1032,19 @@ HeatmapSet resize_to_network(const HeatmapSet& raw) {
 
 void project_heatmaps_into(std::span<const ProjectedPoint> points, const PointStatistics& stats,
                            Realization realization, HeatmapSet& out, ImageSize image) {
-  thread_local RawViews raw;
-  thread_local std::vector<double> scratch;
-  bin_into(points, stats, realization, image, raw);
-  resize_raw(raw, out, scratch);
+  project_heatmaps_into(points, stats, realization, out, image, HeatmapThreads::kAuto);
+}
+
+void project_heatmaps_into(std::span<const ProjectedPoint> points, const PointStatistics& stats,
+                           Realization realization, HeatmapSet& out, ImageSize image, HeatmapThreads threads) {
+  thread_local ProjectionScratch scratch;
+  const bool two = threads == HeatmapThreads::kTwo ||
+                   (threads == HeatmapThreads::kAuto && tbb::this_task_arena::max_concurrency() > 1);
+  if (two) {
+    project_two_threads(points, stats, realization, out, image, scratch);
+  } else {
+    project_one_thread(points, stats, realization, out, image, scratch);
+  }
 }
 
 HeatmapSet project_heatmaps(std::span<const ProjectedPoint> points, const PointStatistics& stats,
@@ -763,6 +1052,14 @@ HeatmapSet project_heatmaps(std::span<const ProjectedPoint> points, const PointS
   HeatmapSet out;
   project_heatmaps_into(points, stats, realization, out, image);
   return out;
+}
+
+void use_baseline_kernels_for_testing(bool baseline) {
+#ifdef RADAR4D_HEATMAP_AVX2
+  force_baseline.store(baseline, std::memory_order_relaxed);
+#else
+  (void)baseline;
+#endif
 }
 
 Grid resize_linear(const Grid& src, GridShape dst) {

@@ -161,6 +161,18 @@ HeatmapSet project_heatmaps(std::span<const ProjectedPoint> points, const PointS
 void project_heatmaps_into(std::span<const ProjectedPoint> points, const PointStatistics& stats,
                            Realization realization, HeatmapSet& out, ImageSize image = {});
 
+// Threads of project_heatmaps_into: kOne, the calling thread only; kTwo, two TBB tasks at a time
+// (the binning split by points, then the views in two groups, each binned and resized by one
+// task); kAuto, kTwo when the current TBB arena has more than one thread, else kOne. The output
+// is the same bits whichever is used. The five-argument overload above is kAuto.
+enum class HeatmapThreads { kAuto, kOne, kTwo };
+void project_heatmaps_into(std::span<const ProjectedPoint> points, const PointStatistics& stats,
+                           Realization realization, HeatmapSet& out, ImageSize image, HeatmapThreads threads);
+
+// The binning runs an AVX2 kernel where the CPU has AVX2 (chosen at run time; the same bits as
+// the baseline SSE2 kernel). true: the SSE2 kernel everywhere, so tests can compare the two.
+void use_baseline_kernels_for_testing(bool baseline);
+
 // Radar-frame points into the thermal image with the pinhole model (no distortion): u = fx·x/z + cx,
 // v = fy·y/z + cy in the optical frame, computed in double and stored as float. Points at or
 // behind the camera (z ≤ 0) are dropped. Range, power, Doppler and RCS are carried over.

@@ -389,6 +389,60 @@ TEST(ProjectHeatmaps, IsBinThenResize) {
   }
 }
 
+// The one- and two-thread paths and the AVX2 and baseline (SSE2) binning kernels give the same
+// bits, on frames with skips, exact ties (range = k + 0.5 under exact_stats), an infinite value
+// (the non-finite resize path), degenerate spans (the scalar binning) and odd point counts (the
+// kernels' scalar tails), with one output set reused across frames.
+TEST(ProjectHeatmaps, ThreadsAndKernelsGiveTheSameBits) {
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<float> u(-20, 660), v(-20, 530), r(-5, 260), p(0, 95), d(-140, 140);
+  auto frame = [&](int n) {
+    std::vector<ProjectedPoint> pts;
+    for (int i = 0; i < n; ++i) {
+      ProjectedPoint q = point(u(rng), v(rng), r(rng), p(rng), d(rng), p(rng) - 60);
+      if (i % 7 == 3) q.range_m = std::floor(q.range_m) + 0.5f;  // a tie in range
+      if (i % 11 == 5) q.doppler_mps = std::floor(q.doppler_mps) + 0.5f;  // a tie in Doppler
+      pts.push_back(q);
+    }
+    return pts;
+  };
+  PointStatistics degenerate = exact_stats();
+  degenerate.range_m = {3, 3};
+  std::vector<std::pair<std::vector<ProjectedPoint>, PointStatistics>> frames;
+  for (int n : {0, 1, 3, 5, 8, 13, 17, 2000, 5001}) frames.emplace_back(frame(n), exact_stats());
+  frames.emplace_back(frame(999), degenerate);
+  std::vector<ProjectedPoint> with_inf = frame(300);
+  with_inf[100].power_db = std::numeric_limits<float>::infinity();
+  with_inf[100].u_px = 320;
+  with_inf[100].v_px = 256;
+  with_inf[100].range_m = 50;
+  frames.emplace_back(with_inf, exact_stats());
+
+  HeatmapSet one, two, one_baseline, two_baseline;
+  for (const auto& [pts, stats] : frames) {
+    for (const std::string& name : realization_names()) {
+      const Realization realization = *realization_from_string(name);
+      const HeatmapSet expected = resize_to_network(bin_points(pts, stats, realization));
+      project_heatmaps_into(pts, stats, realization, one, {}, HeatmapThreads::kOne);
+      project_heatmaps_into(pts, stats, realization, two, {}, HeatmapThreads::kTwo);
+      use_baseline_kernels_for_testing(true);
+      project_heatmaps_into(pts, stats, realization, one_baseline, {}, HeatmapThreads::kOne);
+      project_heatmaps_into(pts, stats, realization, two_baseline, {}, HeatmapThreads::kTwo);
+      const HeatmapSet raw_baseline = bin_points(pts, stats, realization);
+      use_baseline_kernels_for_testing(false);
+      const HeatmapSet raw = bin_points(pts, stats, realization);
+      for (View view : kViews) {
+        const std::string what = name + " " + std::string(short_name(view)) + " n=" + std::to_string(pts.size());
+        EXPECT_TRUE(same_bits(raw[view], raw_baseline[view])) << what;
+        EXPECT_TRUE(same_bits(one[view], expected[view])) << what;
+        EXPECT_TRUE(same_bits(two[view], expected[view])) << what;
+        EXPECT_TRUE(same_bits(one_baseline[view], expected[view])) << what;
+        EXPECT_TRUE(same_bits(two_baseline[view], expected[view])) << what;
+      }
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // The acceptance test: against reference_projection.py
 
@@ -577,11 +631,19 @@ TEST(Acceptance, MatchesNumpyReferenceExactly) {
       const Realization realization = *realization_from_string(name);
       const HeatmapSet raw = bin_points(f.points, f.stats, realization, f.image);
       const HeatmapSet net = project_heatmaps(f.points, f.stats, realization, f.image);
+      // Both thread paths explicitly (project_heatmaps takes the two-thread one where the TBB
+      // arena has two threads).
+      HeatmapSet one, two;
+      project_heatmaps_into(f.points, f.stats, realization, one, f.image, HeatmapThreads::kOne);
+      project_heatmaps_into(f.points, f.stats, realization, two, f.image, HeatmapThreads::kTwo);
       const fs::path folder = dir / "out" / f.name / name;
       for (View view : kViews) {
         const std::string v(short_name(view));
         ASSERT_TRUE(same_bits(raw[view], read_npy(folder / ("raw_" + v + ".npy")))) << f.name << " " << name << " raw " << v;
-        ASSERT_TRUE(same_bits(net[view], read_npy(folder / (v + ".npy")))) << f.name << " " << name << " " << v;
+        const NpyArray expected = read_npy(folder / (v + ".npy"));
+        ASSERT_TRUE(same_bits(net[view], expected)) << f.name << " " << name << " " << v;
+        ASSERT_TRUE(same_bits(one[view], expected)) << f.name << " " << name << " " << v << " (one thread)";
+        ASSERT_TRUE(same_bits(two[view], expected)) << f.name << " " << name << " " << v << " (two threads)";
         compared += 2;
       }
     }
