@@ -26,6 +26,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(xtensor REQUIRED)
+find_package(Torch REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 reports false -Wrestrict overlaps in std::string concatenation (GCC bug 105329).

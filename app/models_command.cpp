@@ -6,6 +6,7 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "infer/model/network_module.hpp"
 #include "infer/model/variants.hpp"
 
 namespace radar4d::app {
@@ -30,10 +31,11 @@ std::string with_thousands(std::int64_t n) {
 
 int run_models(const ModelsOptions& options) {
   infer::scaled_channels(128, options.width);  // rejects a bad width before any work
+  const infer::NetworkModule& networks = infer::network_module();
   nlohmann::json list = nlohmann::json::array();
   if (!options.json) std::printf("%-27s %6s %6s %16s\n", "name", "frames", "width", "parameters");
   for (const infer::VariantInfo& v : infer::tmva4d_variants()) {
-    const std::int64_t parameters = infer::trainable_parameters(v.name, options.width);
+    const std::int64_t parameters = networks.trainable_parameters(v.name, options.width);
     if (options.json) {
       list.push_back({{"name", v.name}, {"frames", v.frames}, {"width", options.width}, {"parameters", parameters}});
     } else {

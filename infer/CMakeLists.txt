@@ -25,3 +25,23 @@ target_link_libraries(radar4d_infer PUBLIC radar4d_core nlohmann_json::nlohmann_
 target_link_libraries(radar4d_infer PRIVATE xtensor opencv_imgproc)
 # The calibration file (io/calibration_file.cpp) is strict YAML.
 target_link_libraries(radar4d_infer PRIVATE yaml-cpp)
+
+# TMVA4D networks. The variant table and the loader of the network module need no torch
+# (radar4d_networks_api, what the CLI links); the networks (radar4d_model, LibTorch) go into
+# libradar4d_networks.so beside the binary, loaded only by commands that need a network, since
+# LibTorch spends about 1.2 s initialising when a program starts (infer/model/network_module.hpp).
+add_library(radar4d_networks_api
+  model/variants.cpp
+  model/network_module.cpp
+)
+set_target_properties(radar4d_networks_api PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(radar4d_networks_api PUBLIC radar4d_core PRIVATE ${CMAKE_DL_LIBS})
+
+add_library(radar4d_model model/tmva4d.cpp)
+set_target_properties(radar4d_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(radar4d_model PUBLIC radar4d_networks_api ${TORCH_LIBRARIES})
+
+add_library(radar4d_networks MODULE model/network_module_impl.cpp)
+target_link_libraries(radar4d_networks PRIVATE radar4d_model)
+set_target_properties(radar4d_networks PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                                                  CXX_VISIBILITY_PRESET hidden)

@@ -40,7 +40,8 @@ foreach(header ${RADAR4D_HEADERS})
   list(APPEND RADAR4D_HEADER_UNITS ${unit_file})
 endforeach()
 add_library(radar4d_header_check OBJECT ${RADAR4D_HEADER_UNITS})
-target_link_libraries(radar4d_header_check PRIVATE radar4d_sim radar4d_infer radar4d_render CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+# radar4d_model brings torch's include path for infer/model/tmva4d.hpp.
+target_link_libraries(radar4d_header_check PRIVATE radar4d_sim radar4d_infer radar4d_model radar4d_render CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
 
 # The committed meshes are exactly what the committed generator writes.
 add_test(NAME assets_regenerate_identically
