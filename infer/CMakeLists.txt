@@ -13,6 +13,7 @@ add_library(radar4d_infer
   dataset/npy.cpp
   dataset/dataset4d.cpp
   dataset/recorded_sequences.cpp
+  metrics/segmentation_metrics.cpp
 )
 # The heatmaps are bit-identical to OpenCV and NumPy only without fused multiply-adds.
 set_source_files_properties(heatmap/heatmaps.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
@@ -37,7 +38,7 @@ add_library(radar4d_networks_api
 set_target_properties(radar4d_networks_api PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(radar4d_networks_api PUBLIC radar4d_core PRIVATE ${CMAKE_DL_LIBS})
 
-add_library(radar4d_model model/tmva4d.cpp)
+add_library(radar4d_model model/tmva4d.cpp model/losses.cpp)
 set_target_properties(radar4d_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(radar4d_model PUBLIC radar4d_networks_api ${TORCH_LIBRARIES})
 

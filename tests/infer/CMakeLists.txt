@@ -11,6 +11,7 @@ radar4d_add_test(test_image_png SOURCES test_image_png.cpp LIBS radar4d_infer op
 add_subdirectory(heatmap)
 add_subdirectory(dataset)
 add_subdirectory(model)
+add_subdirectory(metrics)
 # Recorded PCD layouts (own, Sensrad, pre-projected): round trips, layout recognition, RCS
 # derivation, and every malformed file as an InputError (radar.pcd's validation included).
 radar4d_add_test(test_recorded_pcd SOURCES test_recorded_pcd.cpp LIBS radar4d_infer GTest::gmock)
