@@ -9,7 +9,6 @@
 #include <mutex>
 #include <chrono>
 #include <cstdio>
-#include <deque>
 #include <fstream>
 #include <memory>
 #include <set>
@@ -23,6 +22,7 @@
 #include "core/error.hpp"
 #include "core/atomic_file.hpp"
 #include "core/frame_naming.hpp"
+#include "core/random.hpp"
 #include "sim/scene/scene_loader.hpp"
 #include "sim/simulator.hpp"
 
@@ -44,10 +44,8 @@ struct PlannedSequence {
 };
 
 std::string hex_digest(std::string_view text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ULL;
   char out[17];
-  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(fnv1a64(text)));
   return out;
 }
 
@@ -113,16 +111,6 @@ ordered_json plan_json(const GenerateRequest& request, const std::vector<Planned
                       {"sequences", list}};
 }
 
-json read_json_file(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  try {
-    return json::parse(s.str());
-  } catch (const json::parse_error&) {
-    throw InputError(file.string(), 0, "not valid JSON (a damaged dataset plan)");
-  }
-}
 
 // What finalize needs, from a plan (ours, or read back from disk by --merge).
 infer::FinalizeOptions finalize_options_from_plan(const json& plan, const std::string& plan_file) {
@@ -286,7 +274,7 @@ int generate_dataset(const GenerateRequest& request) {
   const infer::Dataset4dPaths paths(root);
   std::error_code ec;
   if (fs::exists(paths.plan_file(), ec)) {
-    if (read_json_file(paths.plan_file()) != json::parse(plan.dump())) {
+    if (infer::read_json_file(paths.plan_file()) != json::parse(plan.dump())) {
       throw UsageError(root.string() + " holds a dataset made from other scenes or options; choose another --out");
     }
   } else if (fs::exists(root, ec) && !fs::is_empty(root, ec)) {
@@ -436,8 +424,7 @@ int generate_dataset(const GenerateRequest& request) {
   return finalize_and_report(paths, plan);
 }
 
-int merge_dataset(const fs::path& out, bool progress) {
-  (void)progress;
+int merge_dataset(const fs::path& out) {
   const fs::path root = fs::exists(out / infer::kDataset4dFolder) ? out / infer::kDataset4dFolder : out;
   const infer::Dataset4dPaths paths(root);
   std::error_code ec;
@@ -445,7 +432,7 @@ int merge_dataset(const fs::path& out, bool progress) {
     throw InputError(out.string(), 0, "no dataset plan (.radar4d/plan.json): not made by radar4d generate");
   }
   infer::remove_stale_temporaries(root);
-  return finalize_and_report(paths, read_json_file(paths.plan_file()));
+  return finalize_and_report(paths, infer::read_json_file(paths.plan_file()));
 }
 
 }  // namespace radar4d::app

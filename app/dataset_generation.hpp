@@ -40,7 +40,7 @@ struct GenerateRequest {
 int generate_dataset(const GenerateRequest& request);
 
 // `radar4d generate --merge DIR`: the indices and statistics once every shard has finished.
-int merge_dataset(const std::filesystem::path& out, bool progress = true);
+int merge_dataset(const std::filesystem::path& out);
 
 // "TRAIN,VALIDATION,TEST" fractions (--split-ratios); UsageError unless three non-negative
 // numbers with a positive sum.

@@ -6,7 +6,6 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -72,12 +71,6 @@ FramePoints read_frame_points(const infer::RecordedFrameFiles& files, std::optio
   return out;
 }
 
-void check_png(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  infer::check_png_structure(file, std::span(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()));
-}
-
 int run_project(const ProjectOptions& options) {
   const auto realization = infer::realization_from_string(options.realization);
   if (!realization) throw UsageError("--realization: unknown '" + options.realization + "'");
@@ -116,7 +109,7 @@ int run_project(const ProjectOptions& options) {
       for (const infer::RecordedFrameFiles& files : sequences[i].frames) {
         const FramePoints points = read_frame_points(files, layout, rcs, calibrations[i]);
         accumulator.add(points.all);
-        if (files.thermal) check_png(*files.thermal);
+        if (files.thermal) (void)infer::read_png_file_checked(*files.thermal);
         if (files.labels) (void)infer::read_person_image(*files.labels);
         progress.advance(++done);
       }

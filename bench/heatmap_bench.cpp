@@ -26,6 +26,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -35,6 +36,7 @@
 
 #include <tbb/task_arena.h>
 
+#include "infer/dataset/dataset4d.hpp"
 #include "infer/heatmap/heatmaps.hpp"
 
 namespace fs = std::filesystem;
@@ -179,8 +181,8 @@ int main(int argc, char** argv) {
   }
 
   // 3. The NumPy peer, on the same points.
-  char dir_template[] = "/tmp/radar4d-heatmap-bench-XXXXXX";
-  if (mkdtemp(dir_template) == nullptr) {
+  std::string dir_template = (fs::temp_directory_path() / "radar4d-heatmap-bench-XXXXXX").string();
+  if (mkdtemp(dir_template.data()) == nullptr) {
     std::fprintf(stderr, "mkdtemp failed\n");
     return 2;
   }
@@ -191,14 +193,8 @@ int main(int argc, char** argv) {
       const float record[6] = {p.u_px, p.v_px, p.range_m, p.power_db, p.doppler_mps, p.rcs_dbsm};
       out.write(reinterpret_cast<const char*>(record), sizeof(record));
     }
-    std::ofstream json(dir / "stats.json");
-    char text[512];
-    std::snprintf(text, sizeof(text),
-                  "{\"range\": {\"min\": %.17g, \"max\": %.17g}, \"power\": {\"min\": %.17g, \"max\": %.17g}, "
-                  "\"doppler\": {\"min\": %.17g, \"max\": %.17g}, \"rcs\": {\"min\": %.17g, \"max\": %.17g}}",
-                  stats.range_m.min, stats.range_m.max, stats.power_db.min, stats.power_db.max, stats.doppler_mps.min,
-                  stats.doppler_mps.max, stats.rcs_dbsm.min, stats.rcs_dbsm.max);
-    json << text;
+    // pcd_stats.json's own writer (17 significant digits, so the peer bins with the same doubles).
+    std::ofstream(dir / "stats.json") << radar4d::infer::pcd_stats_json(stats, std::nullopt).dump();
   }
   const std::string script = std::string(RADAR4D_SOURCE_DIR) + "/tests/infer/heatmap/reference_projection.py";
   const std::string command = std::string(RADAR4D_PYTHON) + " '" + script + "' bench '" + (dir / "points.f32").string() +

@@ -28,17 +28,11 @@ using nlohmann::ordered_json;
 
 constexpr std::array<Split, 3> kSplits = {Split::kTrain, Split::kValidation, Split::kTest};
 
-// FNV-1a, so a sequence's place in the seeded order depends on its name, not on the order the
-// scenes were given in.
-std::uint64_t fnv1a(std::string_view text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ULL;
-  return h;
-}
-
 void write_json(const fs::path& file, const ordered_json& j) { write_file_atomically(file, j.dump(2) + "\n"); }
 
-json read_json(const fs::path& file) {
+}  // namespace
+
+json read_json_file(const fs::path& file) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) throw InputError(file.string(), 0, "no such file");
   std::ifstream in(file, std::ios::binary);
@@ -54,6 +48,8 @@ json read_json(const fs::path& file) {
     throw InputError(file.string(), line, "not valid JSON");
   }
 }
+
+namespace {
 
 double number_at(const json& j, const char* key, const std::string& file) {
   if (!j.is_object() || !j.contains(key) || !j.at(key).is_number()) {
@@ -106,9 +102,10 @@ std::map<std::string, Split> assign_splits(const std::vector<SequenceInfo>& sequ
   }
   if (total <= 0) throw std::invalid_argument("split ratios sum to 0");
 
+  // Keyed by name, so the order the scenes were given in does not matter.
   const CounterRng rng(seed, 0, RandomStream::kDatasetSplit);
   std::vector<std::pair<std::uint64_t, const SequenceInfo*>> order;
-  for (const SequenceInfo& s : sequences) order.emplace_back(rng.bits(fnv1a(s.name)), &s);
+  for (const SequenceInfo& s : sequences) order.emplace_back(rng.bits(fnv1a64(s.name)), &s);
   std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
     return a.first != b.first ? a.first < b.first : a.second->name < b.second->name;
   });
@@ -298,15 +295,10 @@ FrameRecord write_dataset_frame(const Dataset4dPaths& paths, const std::string& 
     fs::create_directories(file.parent_path());
     write_temperature_png(file, *data.thermal);
   } else if (data.thermal_png) {
-    std::ifstream in(*data.thermal_png, std::ios::binary);
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    if (!in) throw InputError(data.thermal_png->string(), 0, "cannot read");
-    const std::string text = bytes.str();
-    check_png_structure(*data.thermal_png, std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+    const std::vector<unsigned char> bytes = read_png_file_checked(*data.thermal_png);
     const fs::path file = paths.camera_image_file(sequence, frame);
     fs::create_directories(file.parent_path());
-    write_file_atomically(file, text);
+    write_file_atomically(file, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
   }
   const fs::path record_path = paths.record_file(sequence, frame);
   fs::create_directories(record_path.parent_path());
@@ -319,7 +311,7 @@ std::optional<FrameRecord> read_frame_record(const Dataset4dPaths& paths, const 
   const fs::path file = paths.record_file(sequence, frame);
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) return std::nullopt;
-  return frame_record_from_json(read_json(file), file.string());
+  return frame_record_from_json(read_json_file(file), file.string());
 }
 
 ordered_json pcd_stats_json(const PointStatistics& stats, const std::optional<std::string>& fixed_from,
@@ -365,7 +357,7 @@ PointStatistics point_statistics_from_json(const json& j, const std::string& fil
 }
 
 PointStatistics read_pcd_stats(const fs::path& file) {
-  const PointStatistics s = point_statistics_from_json(read_json(file), file.string());
+  const PointStatistics s = point_statistics_from_json(read_json_file(file), file.string());
   // The projection divides by these spans.
   if (!(s.range_m.max > s.range_m.min)) throw InputError(file.string(), 0, "range max must be above range min");
   if (!(s.doppler_mps.max > s.doppler_mps.min)) throw InputError(file.string(), 0, "doppler max must be above doppler min");
@@ -489,7 +481,7 @@ Dataset4dIndex open_dataset4d(const fs::path& folder, bool require_annotations) 
   }
   const fs::path& root = index.root;
   const fs::path split_file = root / "data_seq_ref.json";
-  const json splits = read_json(split_file);
+  const json splits = read_json_file(split_file);
   if (!splits.is_object()) throw InputError(split_file.string(), 0, "expected an object of sequences");
   for (const auto& [sequence, entry] : splits.items()) {
     if (!entry.is_object() || !entry.contains("split") || !entry.at("split").is_string()) {
@@ -500,7 +492,7 @@ Dataset4dIndex open_dataset4d(const fs::path& folder, bool require_annotations) 
     index.splits[sequence] = *split;
   }
   const fs::path frames_file = root / "light_dataset_frame_oriented.json";
-  const json frames = read_json(frames_file);
+  const json frames = read_json_file(frames_file);
   if (!frames.is_object()) throw InputError(frames_file.string(), 0, "expected an object of sequences");
   for (const auto& [sequence, list] : frames.items()) {
     if (!index.splits.count(sequence)) {
@@ -522,7 +514,7 @@ Dataset4dIndex open_dataset4d(const fs::path& folder, bool require_annotations) 
   const Dataset4dPaths paths(root);
   for (View view : kViews) {
     const fs::path file = paths.view_stats_file(view);
-    const json j = read_json(file);
+    const json j = read_json_file(file);
     ValueStatistics& s = index.view_stats[static_cast<std::size_t>(view)];
     s.mean = number_at(j, "mean", file.string());
     s.min = number_at(j, "min_val", file.string());
@@ -531,11 +523,11 @@ Dataset4dIndex open_dataset4d(const fs::path& folder, bool require_annotations) 
   }
   index.point_stats = read_pcd_stats(root / "pcd_stats.json");
   const fs::path weights_file = root / "ea_weights.json";
-  const json weights = read_json(weights_file);
+  const json weights = read_json_file(weights_file);
   index.background_weight = number_at(weights, "background", weights_file.string());
   index.person_weight = number_at(weights, "person", weights_file.string());
   if (fs::is_regular_file(root / "seq_tags.json", ec)) {
-    const json tags = read_json(root / "seq_tags.json");
+    const json tags = read_json_file(root / "seq_tags.json");
     for (const auto& [sequence, entry] : tags.items()) {
       for (const auto& [key, value] : entry.items()) {
         if (value.is_string()) index.tags[sequence][key] = value.get<std::string>();

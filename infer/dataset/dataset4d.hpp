@@ -90,6 +90,10 @@ struct FrameRecord {
   std::optional<PointStatistics> observed;  // of the frame's points; none for an empty frame
 };
 
+// A JSON file; InputError naming the file (and the line of a syntax error) when it is missing
+// or not JSON.
+nlohmann::json read_json_file(const std::filesystem::path& file);
+
 nlohmann::json to_json(const FrameRecord& record);
 FrameRecord frame_record_from_json(const nlohmann::json& j, const std::string& file);
 

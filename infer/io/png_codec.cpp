@@ -234,4 +234,14 @@ void check_png_structure(const fs::path& file, std::span<const unsigned char> by
   check_chunks(file, bytes);
 }
 
+std::vector<unsigned char> read_png_file_checked(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) fail(file, "no such file (expected a PNG image)");
+  std::ifstream in(file, std::ios::binary);
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in && !in.eof()) fail(file, "cannot read");
+  check_png_structure(file, bytes);
+  return bytes;
+}
+
 }  // namespace radar4d::infer

@@ -48,6 +48,10 @@ Gray16Pixels read_gray16_png(const std::filesystem::path& file, std::string_view
 // InputError naming `file`.
 void check_png_structure(const std::filesystem::path& file, std::span<const unsigned char> bytes);
 
+// The bytes of a PNG file of any pixel format whose structure check_png_structure() accepts,
+// for copying a recorded image as it is; InputError naming the file otherwise.
+std::vector<unsigned char> read_png_file_checked(const std::filesystem::path& file);
+
 // InputError as read_gray16_png's when the file is not an 8-bit single-channel PNG (masks).
 Gray8Pixels read_gray8_png(const std::filesystem::path& file, std::string_view what);
 

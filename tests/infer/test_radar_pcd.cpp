@@ -27,6 +27,8 @@
 #include "infer/io/radar_pcd.hpp"
 #include "tests/support/cli_support.hpp"
 
+#include "tests/support/float_bits.hpp"
+
 namespace radar4d::testing {
 namespace {
 
@@ -38,18 +40,6 @@ const char* const kFieldNames[] = {"x",         "y",       "z",     "range", "az
                                    "doppler",   "power",   "rcs",   "label", "instance"};
 constexpr int kFloatFields = 9;
 constexpr int kAllFields = 11;
-
-std::uint32_t bits(float v) {
-  std::uint32_t b;
-  std::memcpy(&b, &v, 4);
-  return b;
-}
-
-float from_bits(std::uint32_t b) {
-  float v;
-  std::memcpy(&v, &b, 4);
-  return v;
-}
 
 // The eleven values of a point in contract order: float bit patterns, then label, instance.
 std::vector<std::uint64_t> values_of(const RadarPoint& p) {

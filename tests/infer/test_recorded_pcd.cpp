@@ -27,6 +27,8 @@
 #include "infer/io/recorded_pcd.hpp"
 #include "tests/support/cli_support.hpp"
 
+#include "tests/support/float_bits.hpp"
+
 namespace radar4d::testing {
 namespace {
 
@@ -39,18 +41,6 @@ using infer::read_recorded_pcd;
 using infer::RecordedFrame;
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-std::uint32_t bits(float v) {
-  std::uint32_t b;
-  std::memcpy(&b, &v, 4);
-  return b;
-}
-
-float from_bits(std::uint32_t b) {
-  float v;
-  std::memcpy(&v, &b, 4);
-  return v;
-}
 
 // Finite floats of every exponent, plus a few awkward hand-picked ones.
 std::vector<float> varied_floats(std::size_t count, std::uint64_t seed) {
