@@ -15,6 +15,16 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(RADAR4D_BUILD_TESTS "Build the test suite" ON)
 option(RADAR4D_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 
+add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports false -Wrestrict overlaps in std::string concatenation (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)
+endif()
+
+# The repository root is the only include root: #include "sim/radar/radar_model.hpp".
+set(RADAR4D_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+
+
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(assimp REQUIRED)
@@ -28,14 +38,8 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(xtensor REQUIRED)
 find_package(Torch REQUIRED)
 
-add_compile_options(-Wall -Wextra -Wpedantic)
-# GCC 12 reports false -Wrestrict overlaps in std::string concatenation (GCC bug 105329).
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  add_compile_options(-Wno-restrict)
-endif()
-
-# The repository root is the only include root: #include "sim/radar/radar_model.hpp".
-set(RADAR4D_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+add_library(radar4d_logging INTERFACE)
+target_link_libraries(radar4d_logging INTERFACE spdlog::spdlog)
 
 add_subdirectory(core)
 add_subdirectory(sim)

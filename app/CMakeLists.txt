@@ -9,8 +9,12 @@ add_executable(radar4d
   golden_command.cpp
   dataset_generation.cpp
   generate_command.cpp
+  recorded_projection.cpp
   project_command.cpp
   models_command.cpp
+  train_command.cpp
+  eval_command.cpp
+  infer_command.cpp
 )
 target_link_libraries(radar4d PRIVATE radar4d_sim radar4d_infer radar4d_render radar4d_golden radar4d_networks_api CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json TBB::tbb)
 # The binary sits at the top of the build tree, where the README and the tests call it.

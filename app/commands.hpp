@@ -15,5 +15,8 @@ Command add_golden_command(CLI::App& app);
 Command add_generate_command(CLI::App& app);
 Command add_project_command(CLI::App& app);
 Command add_models_command(CLI::App& app);
+Command add_train_command(CLI::App& app);
+Command add_eval_command(CLI::App& app);
+Command add_infer_command(CLI::App& app);
 
 }  // namespace radar4d::app

@@ -38,6 +38,9 @@ int main(int argc, char** argv) {
   add(radar4d::app::add_render_command(app));
   add(radar4d::app::add_golden_command(app));
   add(radar4d::app::add_models_command(app));
+  add(radar4d::app::add_train_command(app));
+  add(radar4d::app::add_eval_command(app));
+  add(radar4d::app::add_infer_command(app));
 
   auto is_subcommand = [&](const std::string& name) {
     for (const CLI::App* sub : app.get_subcommands({})) {

@@ -19,7 +19,8 @@ Progress::~Progress() {
   if (terminal_ && !finished_) std::fputc('\n', stderr);
 }
 
-void Progress::advance(size_t done) {
+void Progress::advance(size_t done, std::string_view status) {
+  if (!status.empty()) status_ = status;
   if (terminal_) {
     const auto now = std::chrono::steady_clock::now();
     if (now - last_draw_ < std::chrono::milliseconds(100) && done < total_) return;
@@ -31,7 +32,8 @@ void Progress::advance(size_t done) {
   if (decile > last_logged_decile_ && done < total_) {
     last_logged_decile_ = decile;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    spdlog::info("{}: {}/{} {} ({:.1f} {}/s)", what_, done, total_, unit_, elapsed > 0 ? done / elapsed : 0.0, unit_);
+    spdlog::info("{}: {}/{} {} ({:.1f} {}/s){}{}", what_, done, total_, unit_, elapsed > 0 ? done / elapsed : 0.0, unit_,
+                 status_.empty() ? "" : "  ", status_);
   }
 }
 
@@ -53,8 +55,10 @@ void Progress::draw(size_t done, bool final) {
   const double eta = rate > 0 ? (total_ - std::min(done, total_)) / rate : 0.0;
   std::string bar(static_cast<size_t>(filled), '#');
   bar.resize(kWidth, '.');
-  std::fprintf(stderr, "\r%s [%s] %zu/%zu %s  %.1f %s/s  %s %.0fs ", what_.c_str(), bar.c_str(), std::min(done, total_),
-               total_, unit_.c_str(), rate, unit_.c_str(), final ? "took" : "eta", final ? elapsed : eta);
+  // \033[K clears what a longer earlier line left on the right.
+  std::fprintf(stderr, "\r%s [%s] %zu/%zu %s  %.1f %s/s  %s %.0fs  %s\033[K", what_.c_str(), bar.c_str(),
+               std::min(done, total_), total_, unit_.c_str(), rate, unit_.c_str(), final ? "took" : "eta",
+               final ? elapsed : eta, status_.c_str());
   std::fflush(stderr);
 }
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <string_view>
 
 namespace radar4d::app {
 
@@ -12,7 +13,9 @@ class Progress {
  public:
   Progress(std::string what, size_t total, std::string unit);
   ~Progress();
-  void advance(size_t done);  // `done` items finished so far
+  // `done` items finished so far; `status` (e.g. "loss 0.43 · val dice 0.61") is shown after
+  // the bar and in the log lines until the next one replaces it.
+  void advance(size_t done, std::string_view status = {});
   void finish();
 
  private:
@@ -21,6 +24,7 @@ class Progress {
   std::string what_;
   size_t total_;
   std::string unit_;
+  std::string status_;
   bool terminal_;
   bool finished_ = false;
   size_t last_logged_decile_ = 0;

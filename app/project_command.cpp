@@ -1,31 +1,21 @@
 // radar4d project PCD_DIR --out DIR [--calib FILE]: a Dataset4d dataset from recorded PCD
-// sequences (infer/dataset/recorded_sequences.hpp). Two passes, as the authors' compilation:
-// the first reads and checks every file and collects the point statistics (or takes them from
-// --stats, e.g. a training set's), the second projects and writes. Nothing is written before
-// every input has been read once.
+// sequences (app/recorded_projection.hpp), with the point statistics measured or taken from
+// --stats (e.g. a training set's).
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
 #include <memory>
-#include <optional>
 #include <string>
-#include <system_error>
-#include <vector>
 
 #include "app/commands.hpp"
 #include "app/dataset_generation.hpp"
-#include "app/progress.hpp"
+#include "app/recorded_projection.hpp"
 #include "core/error.hpp"
 #include "infer/dataset/dataset4d.hpp"
-#include "infer/dataset/recorded_sequences.hpp"
-#include "infer/io/calibration_file.hpp"
-#include "infer/io/png_codec.hpp"
 #include "infer/io/recorded_pcd.hpp"
 
 namespace radar4d::app {
 namespace {
-
-namespace fs = std::filesystem;
 
 struct ProjectOptions {
   std::string pcd_dir;
@@ -40,144 +30,30 @@ struct ProjectOptions {
   double power_offset_db = 0.0;
 };
 
-// The points of one frame in the thermal image, and all its points for the statistics.
-struct FramePoints {
-  std::vector<infer::ProjectedPoint> in_image;
-  std::vector<infer::ProjectedPoint> all;  // u, v unused
-  std::size_t points = 0;
-};
-
-FramePoints read_frame_points(const infer::RecordedFrameFiles& files, std::optional<infer::PcdLayout> layout,
-                              const infer::RcsModel& rcs, const std::optional<infer::ThermalCalibration>& calibration) {
-  const infer::RecordedFrame frame = infer::read_recorded_pcd(files.pcd, layout, rcs);
-  FramePoints out;
-  if (frame.layout == infer::PcdLayout::kProjected) {
-    out.in_image = frame.projected_points;
-    out.all = frame.projected_points;
-    out.points = frame.projected_points.size();
-    return out;
-  }
-  if (!calibration) {
-    throw InputError(files.pcd.string(), 0,
-                     std::string("radar-frame points (") + std::string(infer::to_string(frame.layout)) +
-                         " layout) need a calibration: pass --calib FILE or put calibration.yaml in the sequence folder");
-  }
-  out.points = frame.radar_points.size();
-  out.all.reserve(frame.radar_points.size());
-  for (const RadarPoint& p : frame.radar_points) {
-    out.all.push_back({0.0f, 0.0f, p.range_m, p.power_db, p.doppler_mps, p.rcs_dbsm});
-  }
-  out.in_image = infer::project_to_image(frame.radar_points, calibration->thermal_from_radar, calibration->intrinsics);
-  return out;
-}
-
 int run_project(const ProjectOptions& options) {
   const auto realization = infer::realization_from_string(options.realization);
   if (!realization) throw UsageError("--realization: unknown '" + options.realization + "'");
-  std::optional<infer::PcdLayout> layout;
+  RecordedProjectionRequest request;
+  request.pcd_dir = options.pcd_dir;
+  request.out = options.out;
+  if (!options.calib.empty()) request.calibration = options.calib;
   if (options.layout != "auto") {
-    layout = infer::pcd_layout_from_string(options.layout);
-    if (!layout) throw UsageError("--layout: expected auto, radar4d, sensrad or projected, got '" + options.layout + "'");
+    request.layout = infer::pcd_layout_from_string(options.layout);
+    if (!request.layout) throw UsageError("--layout: expected auto, radar4d, sensrad or projected, got '" + options.layout + "'");
   }
-  const infer::SplitRatios ratios = parse_split_ratios(options.split_ratios);
-  infer::RcsModel rcs;
-  rcs.reference_snr_db = options.reference_snr_db;
-  rcs.power_offset_db = options.power_offset_db;
-
-  const std::vector<infer::RecordedSequence> sequences = infer::find_recorded_sequences(options.pcd_dir);
-  std::optional<infer::ThermalCalibration> shared_calibration;
-  if (!options.calib.empty()) shared_calibration = infer::read_calibration_file(options.calib);
-  std::vector<std::optional<infer::ThermalCalibration>> calibrations;
-  std::size_t total_frames = 0;
-  for (const infer::RecordedSequence& s : sequences) {
-    if (shared_calibration) {
-      calibrations.push_back(shared_calibration);
-    } else if (s.calibration) {
-      calibrations.push_back(infer::read_calibration_file(*s.calibration));
-    } else {
-      calibrations.push_back(std::nullopt);
-    }
-    total_frames += s.frames.size();
-  }
-
-  // Pass 1: every input read and checked; the point statistics collected.
-  infer::PointStatisticsAccumulator accumulator;
-  {
-    Progress progress("project: reading", total_frames, "frames");
-    std::size_t done = 0;
-    for (std::size_t i = 0; i < sequences.size(); ++i) {
-      for (const infer::RecordedFrameFiles& files : sequences[i].frames) {
-        const FramePoints points = read_frame_points(files, layout, rcs, calibrations[i]);
-        accumulator.add(points.all);
-        if (files.thermal) (void)infer::read_png_file_checked(*files.thermal);
-        if (files.labels) (void)infer::read_person_image(*files.labels);
-        progress.advance(++done);
-      }
-    }
-    progress.finish();
-  }
-  infer::PointStatistics stats;
   if (!options.stats.empty()) {
-    stats = infer::read_pcd_stats(options.stats);
-  } else {
-    const auto measured = accumulator.result();
-    if (!measured) throw InputError(options.pcd_dir, 0, "no valid point (range and power not 0) in any PCD file");
-    stats = *measured;
-    if (!(stats.range_m.max > stats.range_m.min) || !(stats.doppler_mps.max > stats.doppler_mps.min)) {
-      throw InputError(options.pcd_dir, 0, "every point has the same range or the same Doppler: pass --stats FILE");
-    }
+    request.stats = infer::read_pcd_stats(options.stats);
+    request.stats_source = options.stats;
   }
-
-  // The output folder: new or empty.
-  const fs::path root = fs::path(options.out) / infer::kDataset4dFolder;
-  std::error_code ec;
-  if (fs::exists(root, ec) && !fs::is_empty(root, ec)) {
-    throw UsageError(root.string() + " already exists and is not empty; choose another --out");
-  }
-  fs::create_directories(root, ec);
-  if (ec) throw UsageError("cannot create output folder " + root.string() + ": " + ec.message());
-  const infer::Dataset4dPaths paths(root);
-
-  // Pass 2: project and write.
-  {
-    Progress progress("project: writing", total_frames, "frames");
-    std::size_t done = 0;
-    for (std::size_t i = 0; i < sequences.size(); ++i) {
-      const infer::RecordedSequence& sequence = sequences[i];
-      const infer::ImageSize image = calibrations[i]
-                                         ? infer::ImageSize{calibrations[i]->intrinsics.width_px, calibrations[i]->intrinsics.height_px}
-                                         : infer::ImageSize{};
-      for (const infer::RecordedFrameFiles& files : sequence.frames) {
-        const FramePoints points = read_frame_points(files, layout, rcs, calibrations[i]);
-        infer::DatasetFrame data;
-        data.views = infer::project_heatmaps(points.in_image, stats, *realization, image);
-        if (files.labels) data.mask = infer::person_mask_from_labels(infer::read_person_image(*files.labels));
-        data.thermal_png = files.thermal;
-        data.points = points.points;
-        data.points_in_image = points.in_image.size();
-        infer::PointStatisticsAccumulator observed;
-        observed.add(points.all);
-        data.observed = observed.result();
-        infer::write_dataset_frame(paths, sequence.name, files.frame, data);
-        progress.advance(++done);
-      }
-    }
-    progress.finish();
-  }
-
-  infer::FinalizeOptions finalize;
-  for (const infer::RecordedSequence& s : sequences) finalize.sequences.push_back({s.name, s.frames.size(), s.tags});
-  finalize.splits = infer::assign_splits(finalize.sequences, ratios, options.split_seed);
-  finalize.point_stats = stats;
-  finalize.provenance = nlohmann::ordered_json{{"command", "radar4d project"},
-                                               {"source", options.pcd_dir},
-                                               {"realization", options.realization},
-                                               {"stats", options.stats.empty() ? "measured (two passes)" : options.stats},
-                                               {"split_seed", options.split_seed}};
-  const infer::DatasetSummary summary = infer::finalize_dataset(paths, finalize);
+  request.realization = *realization;
+  request.ratios = parse_split_ratios(options.split_ratios);
+  request.split_seed = options.split_seed;
+  request.rcs.reference_snr_db = options.reference_snr_db;
+  request.rcs.power_offset_db = options.power_offset_db;
+  const infer::DatasetSummary summary = project_recorded_sequences(request);
   std::fputs(summary_table(summary).c_str(), stdout);
   std::fflush(stdout);
-  spdlog::info("dataset ready: {}", root.string());
+  spdlog::info("dataset ready: {}", (request.out / infer::kDataset4dFolder).string());
   return 0;
 }
 

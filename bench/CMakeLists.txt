@@ -20,3 +20,12 @@ target_link_libraries(radar4d_heatmap_bench PRIVATE radar4d_infer opencv_core op
 target_include_directories(radar4d_heatmap_bench PRIVATE ${RADAR4D_ROOT})
 target_compile_definitions(radar4d_heatmap_bench PRIVATE
   RADAR4D_SOURCE_DIR="${RADAR4D_ROOT}" RADAR4D_PYTHON="/usr/bin/python3")
+
+# Milliseconds per TMVA4D-CNN-5 frame (batch 1, full width and width 1/4) for Tmva4dInference, the
+# plain Tmva4dNet and PyTorch eager in Python (bench/tmva4d_peer.py), interleaved in one run:
+#   build-bench/bench/radar4d_tmva4d_bench [--rounds N] [--threads N] [--width W]... (--help for more)
+add_executable(radar4d_tmva4d_bench tmva4d_bench.cpp)
+target_link_libraries(radar4d_tmva4d_bench PRIVATE radar4d_model)
+target_include_directories(radar4d_tmva4d_bench PRIVATE ${RADAR4D_ROOT})
+target_compile_definitions(radar4d_tmva4d_bench PRIVATE
+  RADAR4D_SOURCE_DIR="${RADAR4D_ROOT}" RADAR4D_PYTHON="/usr/bin/python3")

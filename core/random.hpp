@@ -27,6 +27,10 @@ enum class RandomStream : std::uint64_t {
   kParticleClutter = 8,
   // The order sequences are dealt into dataset splits (drawn with frame 0).
   kDatasetSplit = 9,
+  // Training: the order of an epoch's batches (drawn with the epoch as the frame).
+  kTrainingBatchOrder = 10,
+  // Training: the two flips of a sample (drawn with the epoch as the frame, the sample as index).
+  kTrainingFlips = 11,
 };
 
 // The SplitMix64 finalizer (Steele, Lea, Flood 2014): a bijective 64-bit mixer with full

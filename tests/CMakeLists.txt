@@ -5,9 +5,10 @@ include(GoogleTest)
 
 set(RADAR4D_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-# radar4d_add_test(<name> SOURCES <files...> LIBS <targets...>)
+# radar4d_add_test(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>])
+# LABELS lets a long suite be left out with `ctest -LE <label>`.
 function(radar4d_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${RADAR4D_ROOT})
@@ -16,7 +17,11 @@ function(radar4d_add_test name)
     RADAR4D_BINARY="$<TARGET_FILE:radar4d>"
     RADAR4D_SOURCE_DIR="${RADAR4D_ROOT}"
     RADAR4D_PYTHON="/usr/bin/python3")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  set(properties TIMEOUT 600)
+  if(ARG_LABELS)
+    list(APPEND properties LABELS "${ARG_LABELS}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
 add_subdirectory(core)

@@ -14,8 +14,11 @@
 #include <string>
 #include <vector>
 
+// TBB is absent from the infer-only build (RADAR4D_INFER_ONLY): there one thread projects.
+#ifdef RADAR4D_HAVE_TBB
 #include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
+#endif
 
 namespace radar4d::infer {
 namespace {
@@ -857,6 +860,7 @@ void project_one_thread(std::span<const ProjectedPoint> points, const PointStati
 //      (their trash cells too) and disjoint grids.
 // Run in an isolated region: a thread waiting here takes no unrelated TBB task (which could be
 // another frame's projection using this thread's ProjectionScratch).
+#ifdef RADAR4D_HAVE_TBB
 void project_two_threads(std::span<const ProjectedPoint> points, const PointStatistics& stats,
                          Realization realization, HeatmapSet& out, ImageSize image, ProjectionScratch& s) {
   const Binner binner(stats, realization, image);
@@ -890,6 +894,8 @@ void project_two_threads(std::span<const ProjectedPoint> points, const PointStat
         });
   });
 }
+
+#endif  // RADAR4D_HAVE_TBB
 
 }  // namespace
 
@@ -1038,13 +1044,17 @@ void project_heatmaps_into(std::span<const ProjectedPoint> points, const PointSt
 void project_heatmaps_into(std::span<const ProjectedPoint> points, const PointStatistics& stats,
                            Realization realization, HeatmapSet& out, ImageSize image, HeatmapThreads threads) {
   thread_local ProjectionScratch scratch;
+#ifdef RADAR4D_HAVE_TBB
   const bool two = threads == HeatmapThreads::kTwo ||
                    (threads == HeatmapThreads::kAuto && tbb::this_task_arena::max_concurrency() > 1);
   if (two) {
     project_two_threads(points, stats, realization, out, image, scratch);
-  } else {
-    project_one_thread(points, stats, realization, out, image, scratch);
+    return;
   }
+#else
+  (void)threads;
+#endif
+  project_one_thread(points, stats, realization, out, image, scratch);
 }
 
 HeatmapSet project_heatmaps(std::span<const ProjectedPoint> points, const PointStatistics& stats,

@@ -27,3 +27,9 @@ add_dependencies(test_simulate_images radar4d)
 # generate and project end to end (NumPy checks the dataset; shards, resume, recorded layouts).
 radar4d_add_test(test_generate SOURCES test_generate.cpp LIBS radar4d_infer GTest::gmock)
 add_dependencies(test_generate radar4d)
+# train, eval and infer end to end: the acceptance run (CNN-3 at width 1/8 reaches person Dice
+# 0.9 on a 20-frame dataset), metrics, predictions NumPy reads, determinism, resume, bad input.
+# Label `training` to leave it out (ctest -LE training); it runs by default.
+radar4d_add_test(test_train_eval_infer SOURCES test_train_eval_infer.cpp LIBS nlohmann_json::nlohmann_json GTest::gmock
+                 LABELS training)
+add_dependencies(test_train_eval_infer radar4d)

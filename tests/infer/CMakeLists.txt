@@ -8,10 +8,13 @@ add_dependencies(test_radar_pcd radar4d)
 radar4d_add_test(test_label_png SOURCES test_label_png.cpp LIBS radar4d_infer opencv_core opencv_imgcodecs)
 # camera.png and thermal.png as file formats.
 radar4d_add_test(test_image_png SOURCES test_image_png.cpp LIBS radar4d_infer opencv_core opencv_imgcodecs)
+# The library-free PNG encoder of the infer-only build, decoded by OpenCV (libpng).
+radar4d_add_test(test_png_stored SOURCES test_png_stored.cpp LIBS radar4d_infer_data opencv_core opencv_imgcodecs)
 add_subdirectory(heatmap)
 add_subdirectory(dataset)
 add_subdirectory(model)
 add_subdirectory(metrics)
+add_subdirectory(training)
 # Recorded PCD layouts (own, Sensrad, pre-projected): round trips, layout recognition, RCS
 # derivation, and every malformed file as an InputError (radar.pcd's validation included).
 radar4d_add_test(test_recorded_pcd SOURCES test_recorded_pcd.cpp LIBS radar4d_infer GTest::gmock)

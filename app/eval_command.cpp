@@ -1,0 +1,82 @@
+// radar4d eval DATASET --checkpoint CKPT [--split Test] [--by TAG...] [--out FILE]: the paper's
+// metrics of a checkpoint on a split (infer/training/evaluation.hpp), printed as a table of class
+// person (overall, then per tag value) and written as JSON, by default beside the checkpoint as
+// metrics-<split>.json (so evaluating never drops a file into whatever folder the shell is in).
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "app/progress.hpp"
+#include "infer/model/network_module.hpp"
+
+namespace radar4d::app {
+namespace {
+
+struct EvalOptions {
+  infer::EvalRequest request;
+  std::string dataset;
+  std::string checkpoint;
+  std::string out;
+};
+
+void print_row(const std::string& name, const nlohmann::json& entry) {
+  const nlohmann::json& person = entry.at("person");
+  std::printf("%-32s %7lld %8.4f %8.4f %10.4f %8.4f\n", name.c_str(), static_cast<long long>(entry.at("frames").get<std::int64_t>()),
+              person.at("dice").get<double>(), person.at("iou").get<double>(), person.at("precision").get<double>(),
+              person.at("recall").get<double>());
+}
+
+int run_eval(EvalOptions& options) {
+  infer::EvalRequest& request = options.request;
+  request.dataset = options.dataset;
+  request.checkpoint = options.checkpoint;
+  request.metrics_out = options.out.empty()
+                            ? request.checkpoint.parent_path() / ("metrics-" + request.split + ".json")
+                            : std::filesystem::path(options.out);
+  std::optional<Progress> progress;
+  request.progress = [&](const infer::ProgressReport& report) {
+    if (!progress) progress.emplace("eval", static_cast<size_t>(report.total), "frames");
+    progress->advance(static_cast<size_t>(report.done), report.status);
+  };
+  request.notice = [](const std::string& message) { spdlog::warn("{}", message); };
+  const infer::EvalResult result = infer::network_module().evaluate(request);
+  if (progress) progress->finish();
+
+  const nlohmann::json& metrics = result.metrics;
+  std::printf("class person, split %s\n", request.split.c_str());
+  std::printf("%-32s %7s %8s %8s %10s %8s\n", "", "frames", "dice", "iou", "precision", "recall");
+  print_row("all", metrics);
+  if (metrics.contains("by")) {
+    for (const std::string& tag : request.by) {
+      for (const auto& [value, entry] : metrics.at("by").at(tag).items()) print_row(tag + "=" + value, entry);
+    }
+  }
+  std::printf("metrics written to %s\n", request.metrics_out.string().c_str());
+  std::fflush(stdout);
+  return 0;
+}
+
+}  // namespace
+
+Command add_eval_command(CLI::App& app) {
+  auto options = std::make_shared<EvalOptions>();
+  infer::EvalRequest& r = options->request;
+  CLI::App* cmd = app.add_subcommand("eval", "The paper's metrics (Dice, IoU, precision, recall) of a checkpoint on a split");
+  cmd->add_option("dataset", options->dataset, "Dataset4d folder (or the folder holding it)")->required();
+  cmd->add_option("--checkpoint", options->checkpoint, "Native checkpoint (radar4d train or radar4d models import)")
+      ->required();
+  cmd->add_option("--split", r.split, "Train, Validation, Test or all")->capture_default_str();
+  cmd->add_option("--by", r.by, "Break the metrics down by these scene tags (seq_tags.json: environment, motion, ...)");
+  cmd->add_option("--out", options->out, "metrics.json to write (default: CKPT's folder/metrics-<split>.json)");
+  cmd->add_option("--batch", r.batch_size, "Samples per batch")->capture_default_str();
+  cmd->add_option("--threads", r.threads, "LibTorch threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--device", r.device, "cpu or cuda")->capture_default_str();
+  return [options]() { return run_eval(*options); };
+}
+
+}  // namespace radar4d::app

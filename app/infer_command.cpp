@@ -1,0 +1,147 @@
+// radar4d infer INPUT --checkpoint CKPT --out DIR: predicted masks and class probabilities
+// (infer/training/inference.hpp has the layout). INPUT is a Dataset4d dataset (or the folder
+// holding one), or recorded PCD sequences / `radar4d simulate` output: those are first projected
+// (app/recorded_projection.hpp) with the checkpoint's point statistics and realization, so new
+// data is binned exactly as the training set was, into DIR/.radar4d-projected, removed afterwards.
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <system_error>
+
+#include "app/commands.hpp"
+#include "app/progress.hpp"
+#include "app/recorded_projection.hpp"
+#include "core/error.hpp"
+#include "infer/dataset/dataset4d.hpp"
+#include "infer/model/network_module.hpp"
+
+namespace radar4d::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct InferOptions {
+  infer::InferRequest request;
+  std::string input;
+  std::string checkpoint;
+  std::string out;
+  std::string calib;
+  std::string layout = "auto";
+};
+
+bool is_dataset4d(const fs::path& folder) {
+  std::error_code ec;
+  return fs::is_regular_file(folder / "data_seq_ref.json", ec) ||
+         fs::is_regular_file(folder / infer::kDataset4dFolder / "data_seq_ref.json", ec);
+}
+
+// The projected copy of a recorded input, removed however the command ends.
+class ProjectedInput {
+ public:
+  explicit ProjectedInput(fs::path folder) : folder_(std::move(folder)) {
+    std::error_code ec;
+    fs::remove_all(folder_, ec);  // left by a killed run
+  }
+  ~ProjectedInput() {
+    std::error_code ec;
+    fs::remove_all(folder_, ec);
+  }
+  ProjectedInput(const ProjectedInput&) = delete;
+  ProjectedInput& operator=(const ProjectedInput&) = delete;
+  const fs::path& folder() const { return folder_; }
+
+ private:
+  fs::path folder_;
+};
+
+// The recorded input projected as the checkpoint's training set was.
+void project_for_checkpoint(const InferOptions& options, const fs::path& folder) {
+  const nlohmann::json meta = infer::network_module().describe_checkpoint(options.checkpoint).meta;
+  RecordedProjectionRequest projection;
+  projection.pcd_dir = options.input;
+  projection.out = folder;
+  projection.command = "radar4d infer";
+  if (!options.calib.empty()) projection.calibration = options.calib;
+  if (options.layout != "auto") {
+    projection.layout = infer::pcd_layout_from_string(options.layout);
+    if (!projection.layout) throw UsageError("--layout: expected auto, radar4d, sensrad or projected, got '" + options.layout + "'");
+  }
+  if (meta.contains("pcd_stats")) {
+    projection.stats = infer::point_statistics_from_json(meta.at("pcd_stats"), options.checkpoint);
+    projection.stats_source = "checkpoint " + options.checkpoint;
+  } else {
+    spdlog::warn("{} records no point statistics: measuring them from {}", options.checkpoint, options.input);
+  }
+  if (meta.contains("realization") && meta.at("realization").is_string()) {
+    const std::string name = meta.at("realization").get<std::string>();
+    const auto realization = infer::realization_from_string(name);
+    if (!realization) throw InputError(options.checkpoint, 0, "unknown realization '" + name + "' in the metadata");
+    projection.realization = *realization;
+  } else {
+    spdlog::warn("{} records no realization: projecting with {}", options.checkpoint,
+                 infer::to_string(projection.realization));
+  }
+  projection.ratios = {1.0, 0.0, 0.0};
+  project_recorded_sequences(projection);
+}
+
+int run_infer(InferOptions& options) {
+  infer::InferRequest& request = options.request;
+  request.checkpoint = options.checkpoint;
+  request.out = options.out;
+  std::optional<ProjectedInput> projected;
+  if (is_dataset4d(options.input)) {
+    if (!options.calib.empty() || options.layout != "auto") {
+      throw UsageError("--calib and --layout apply to recorded PCD input, not to the Dataset4d " + options.input);
+    }
+    request.dataset = options.input;
+  } else {
+    if (request.split != "all") throw UsageError("--split applies to Dataset4d input; " + options.input + " is not one");
+    std::error_code ec;
+    if (!fs::is_directory(options.input, ec)) {
+      throw InputError(options.input, 0, "no such folder (expected a Dataset4d dataset, PCD sequences or radar4d simulate output)");
+    }
+    projected.emplace(request.out / ".radar4d-projected");
+    project_for_checkpoint(options, projected->folder());
+    request.dataset = projected->folder();
+  }
+  std::optional<Progress> progress;
+  request.progress = [&](const infer::ProgressReport& report) {
+    if (!progress) progress.emplace("infer", static_cast<size_t>(report.total), "frames");
+    progress->advance(static_cast<size_t>(report.done), report.status);
+  };
+  request.notice = [](const std::string& message) { spdlog::warn("{}", message); };
+  const infer::InferResult result = infer::network_module().infer(request);
+  if (progress) progress->finish();
+  std::printf("%lld frames predicted into %s (network %.1f ms per frame)\n", static_cast<long long>(result.frames),
+              request.out.string().c_str(), result.milliseconds_per_frame);
+  std::fflush(stdout);
+  return 0;
+}
+
+}  // namespace
+
+Command add_infer_command(CLI::App& app) {
+  auto options = std::make_shared<InferOptions>();
+  infer::InferRequest& r = options->request;
+  CLI::App* cmd = app.add_subcommand(
+      "infer", "Predicted masks (PNG) and class probabilities (.npy) of a checkpoint on a dataset or recorded sequences");
+  cmd->add_option("input", options->input,
+                  "Dataset4d folder (or the folder holding it), PCD sequences, or radar4d simulate output")
+      ->required();
+  cmd->add_option("--checkpoint", options->checkpoint, "Native checkpoint")->required();
+  cmd->add_option("--out", options->out, "Output folder: OUT/<sequence>/<frame>.mask.png and .probs.npy")->required();
+  cmd->add_option("--split", r.split, "Train, Validation, Test or all (Dataset4d input)")->capture_default_str();
+  cmd->add_option("--calib", options->calib, "Radar-to-thermal calibration for radar-frame PCDs (recorded input)");
+  cmd->add_option("--layout", options->layout, "PCD layout of recorded input: auto, radar4d, sensrad or projected")
+      ->capture_default_str();
+  cmd->add_option("--batch", r.batch_size, "Samples per batch")->capture_default_str();
+  cmd->add_option("--threads", r.threads, "LibTorch threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--device", r.device, "cpu or cuda")->capture_default_str();
+  return [options]() { return run_infer(*options); };
+}
+
+}  // namespace radar4d::app

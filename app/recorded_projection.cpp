@@ -1,0 +1,146 @@
+#include "app/recorded_projection.hpp"
+
+#include <memory>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "app/progress.hpp"
+#include "core/error.hpp"
+#include "infer/dataset/recorded_sequences.hpp"
+#include "infer/io/calibration_file.hpp"
+#include "infer/io/png_codec.hpp"
+
+namespace radar4d::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The points of one frame in the thermal image, and all its points for the statistics.
+struct FramePoints {
+  std::vector<infer::ProjectedPoint> in_image;
+  std::vector<infer::ProjectedPoint> all;  // u, v unused
+  std::size_t points = 0;
+};
+
+FramePoints read_frame_points(const infer::RecordedFrameFiles& files, std::optional<infer::PcdLayout> layout,
+                              const infer::RcsModel& rcs, const std::optional<infer::ThermalCalibration>& calibration) {
+  const infer::RecordedFrame frame = infer::read_recorded_pcd(files.pcd, layout, rcs);
+  FramePoints out;
+  if (frame.layout == infer::PcdLayout::kProjected) {
+    out.in_image = frame.projected_points;
+    out.all = frame.projected_points;
+    out.points = frame.projected_points.size();
+    return out;
+  }
+  if (!calibration) {
+    throw InputError(files.pcd.string(), 0,
+                     std::string("radar-frame points (") + std::string(infer::to_string(frame.layout)) +
+                         " layout) need a calibration: pass --calib FILE or put calibration.yaml in the sequence folder");
+  }
+  out.points = frame.radar_points.size();
+  out.all.reserve(frame.radar_points.size());
+  for (const RadarPoint& p : frame.radar_points) {
+    out.all.push_back({0.0f, 0.0f, p.range_m, p.power_db, p.doppler_mps, p.rcs_dbsm});
+  }
+  out.in_image = infer::project_to_image(frame.radar_points, calibration->thermal_from_radar, calibration->intrinsics);
+  return out;
+}
+
+}  // namespace
+
+infer::DatasetSummary project_recorded_sequences(const RecordedProjectionRequest& request) {
+  const std::vector<infer::RecordedSequence> sequences = infer::find_recorded_sequences(request.pcd_dir);
+  std::optional<infer::ThermalCalibration> shared_calibration;
+  if (request.calibration) shared_calibration = infer::read_calibration_file(*request.calibration);
+  std::vector<std::optional<infer::ThermalCalibration>> calibrations;
+  std::size_t total_frames = 0;
+  for (const infer::RecordedSequence& s : sequences) {
+    if (shared_calibration) {
+      calibrations.push_back(shared_calibration);
+    } else if (s.calibration) {
+      calibrations.push_back(infer::read_calibration_file(*s.calibration));
+    } else {
+      calibrations.push_back(std::nullopt);
+    }
+    total_frames += s.frames.size();
+  }
+
+  // Pass 1: every input read and checked; the point statistics collected.
+  infer::PointStatisticsAccumulator accumulator;
+  {
+    Progress progress("project: reading", total_frames, "frames");
+    std::size_t done = 0;
+    for (std::size_t i = 0; i < sequences.size(); ++i) {
+      for (const infer::RecordedFrameFiles& files : sequences[i].frames) {
+        const FramePoints points = read_frame_points(files, request.layout, request.rcs, calibrations[i]);
+        accumulator.add(points.all);
+        if (files.thermal) (void)infer::read_png_file_checked(*files.thermal);
+        if (files.labels) (void)infer::read_person_image(*files.labels);
+        progress.advance(++done);
+      }
+    }
+    progress.finish();
+  }
+  infer::PointStatistics stats;
+  if (request.stats) {
+    stats = *request.stats;
+  } else {
+    const auto measured = accumulator.result();
+    if (!measured) throw InputError(request.pcd_dir.string(), 0, "no valid point (range and power not 0) in any PCD file");
+    stats = *measured;
+    if (!(stats.range_m.max > stats.range_m.min) || !(stats.doppler_mps.max > stats.doppler_mps.min)) {
+      throw InputError(request.pcd_dir.string(), 0, "every point has the same range or the same Doppler: pass --stats FILE");
+    }
+  }
+
+  // The output folder: new or empty.
+  const fs::path root = request.out / infer::kDataset4dFolder;
+  std::error_code ec;
+  if (fs::exists(root, ec) && !fs::is_empty(root, ec)) {
+    throw UsageError(root.string() + " already exists and is not empty; choose another --out");
+  }
+  fs::create_directories(root, ec);
+  if (ec) throw UsageError("cannot create output folder " + root.string() + ": " + ec.message());
+  const infer::Dataset4dPaths paths(root);
+
+  // Pass 2: project and write.
+  {
+    Progress progress("project: writing", total_frames, "frames");
+    std::size_t done = 0;
+    for (std::size_t i = 0; i < sequences.size(); ++i) {
+      const infer::RecordedSequence& sequence = sequences[i];
+      const infer::ImageSize image = calibrations[i]
+                                         ? infer::ImageSize{calibrations[i]->intrinsics.width_px, calibrations[i]->intrinsics.height_px}
+                                         : infer::ImageSize{};
+      for (const infer::RecordedFrameFiles& files : sequence.frames) {
+        const FramePoints points = read_frame_points(files, request.layout, request.rcs, calibrations[i]);
+        infer::DatasetFrame data;
+        data.views = infer::project_heatmaps(points.in_image, stats, request.realization, image);
+        if (files.labels) data.mask = infer::person_mask_from_labels(infer::read_person_image(*files.labels));
+        data.thermal_png = files.thermal;
+        data.points = points.points;
+        data.points_in_image = points.in_image.size();
+        infer::PointStatisticsAccumulator observed;
+        observed.add(points.all);
+        data.observed = observed.result();
+        infer::write_dataset_frame(paths, sequence.name, files.frame, data);
+        progress.advance(++done);
+      }
+    }
+    progress.finish();
+  }
+
+  infer::FinalizeOptions finalize;
+  for (const infer::RecordedSequence& s : sequences) finalize.sequences.push_back({s.name, s.frames.size(), s.tags});
+  finalize.splits = infer::assign_splits(finalize.sequences, request.ratios, request.split_seed);
+  finalize.point_stats = stats;
+  finalize.provenance = nlohmann::ordered_json{{"command", request.command},
+                                               {"source", request.pcd_dir.string()},
+                                               {"realization", std::string(infer::to_string(request.realization))},
+                                               {"stats", request.stats ? request.stats_source : "measured (two passes)"},
+                                               {"split_seed", request.split_seed}};
+  return infer::finalize_dataset(paths, finalize);
+}
+
+}  // namespace radar4d::app

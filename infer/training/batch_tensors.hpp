@@ -1,0 +1,50 @@
+// Between SampleBatch (infer/training/samples.hpp, plain C++) and the networks: a batch as the
+// five input tensors in the network's argument order, the masks as targets, and the device and
+// device setting that training, evaluation and inference share (threads: set_inference_threads
+// of infer/model/inference_net.hpp). Torch-facing.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "infer/heatmap/heatmaps.hpp"
+#include "infer/model/tmva4d.hpp"
+#include "infer/training/samples.hpp"
+
+namespace radar4d::infer {
+
+// The dataset view that feeds a network input (the two enums list the views in different
+// orders: the Dataset4d layout's and the public code's forward arguments).
+View dataset_view(RadarView view);
+
+// Each view (B, 1, T, H, W) float32, indexed by RadarView (EA, DA, ED, ER, RA), on `device`.
+std::array<torch::Tensor, 5> network_inputs(const SampleBatch& batch, const torch::Device& device);
+// The masks (B, 128, 128) as int64 class indices (0 background, 1 person), on `device`.
+torch::Tensor mask_targets(const SampleBatch& batch, const torch::Device& device);
+// net(EA, DA, ED, ER, RA).
+torch::Tensor forward(Tmva4dNet& net, const std::array<torch::Tensor, 5>& inputs);
+
+// The class of each pixel (argmax over the classes) of logits (B, K, H, W): B·H·W values on the CPU.
+std::vector<std::uint8_t> predicted_labels(const torch::Tensor& logits);
+
+// Runs `net` in eval mode without gradients over `batches` of `samples` (on the CPU through
+// Tmva4dInference, infer/model/inference_net.hpp): loads each batch (with its masks when
+// `with_masks`) and hands it to `consume` with its logits (B, K, 128, 128) on the CPU, read-only.
+// The net's training mode is restored afterwards. Returns the seconds spent in the network
+// (forward and the copy of its output to the CPU), not in reading or `consume`.
+double for_each_prediction(Tmva4dNet& net, const Dataset4dIndex& dataset, std::span<const SampleRef> samples,
+                           std::span<const BatchRange> batches, const ViewNormalisation& normalisation, bool with_masks,
+                           const torch::Device& device,
+                           const std::function<void(const SampleBatch& batch, const torch::Tensor& logits)>& consume);
+
+// "cpu" or "cuda". UsageError naming --device for anything else, and for cuda when this
+// LibTorch has no CUDA or sees no GPU.
+torch::Device select_device(const std::string& name);
+
+}  // namespace radar4d::infer

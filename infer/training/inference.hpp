@@ -1,0 +1,17 @@
+// Predictions of a checkpoint for every sample of a Dataset4d dataset (a split of it, or all):
+//   OUT/<sequence>/<frame>.mask.png    8-bit, 128 × 128, person 255, background 0
+//   OUT/<sequence>/<frame>.probs.npy   float32 (2, 128, 128), softmax over [background, person]
+// each written to a temporary name and renamed into place. The mask is person exactly where the
+// person probability written is greater than the background's (NumPy's argmax, ties to
+// background). A sample is a frame with its T − 1 predecessors, so the first T − 1 frames of a
+// sequence get no prediction. Annotations are not needed.
+#pragma once
+
+#include "infer/model/network_module.hpp"
+
+namespace radar4d::infer {
+
+// UsageError and InputError as evaluate_tmva4d's.
+InferResult infer_tmva4d(const InferRequest& request);
+
+}  // namespace radar4d::infer

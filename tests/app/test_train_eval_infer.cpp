@@ -1,0 +1,312 @@
+// `radar4d train`, `eval` and `infer` end to end on synthetic datasets made with the real CLI:
+// the acceptance run (CNN-3 at width 1/8 reaches person Dice ≥ 0.9 on the 20-frame dataset it
+// was trained on), the metrics file against the printed table and its per-tag breakdown, the
+// predictions NumPy reads, inference on `simulate` output, byte-identical reruns, a resumed run
+// equal to an uninterrupted one, and bad input.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <regex>
+
+#include "tests/support/cli_support.hpp"
+
+namespace radar4d::testing {
+namespace {
+
+using ::testing::HasSubstr;
+
+const fs::path kScenes = fs::path(RADAR4D_SOURCE_DIR) / "scenes";
+const fs::path kPredictionChecker = fs::path(RADAR4D_SOURCE_DIR) / "tests/app/check_predictions.py";
+
+// The acceptance run's options, chosen from measured runs on this dataset (2-core machine shared
+// with other work): Adam at 1e-2 decayed ×0.8 every 2 epochs with batch 2 reaches person Dice
+// 0.91–0.92 by step 90 and 0.92–0.94 by step 126 (seeds 1 and 2); one thread, because the bound
+// is on CPU time and a second thread buys less than it costs. Flips are off: 18 samples of one
+// standing person leave nothing for mirrors to teach. Its CPU time (95–125 s measured) is printed,
+// not asserted: tests never assert timings.
+const std::string kAcceptanceOptions =
+    "--model tmva4d-cnn-3 --width 0.125 --epochs 14 --batch 2 --lr 1e-2 --lr-decay 0.8 --lr-decay-epochs 2 "
+    "--loss wce_w10sdice --flips none --val-every 42 --seed 1 --threads 1";
+// A few steps of a small run, for the determinism, resume and option tests.
+std::string short_options(const std::string& learning_rate = "1e-3") {
+  return "--model tmva4d-cnn-3 --width 0.0625 --batch 2 --seed 5 --threads 1 --lr " + learning_rate;
+}
+
+double children_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_CHILDREN, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+nlohmann::json read_json(const fs::path& file) { return nlohmann::json::parse(read_text(file)); }
+
+// `data`: one scene of 20 frames (18 samples at T = 3), all Train. `mixed`: two scenes of 5
+// frames (3 samples each) with different environment tags, all Train, for the breakdown by tag
+// and the short runs.
+CommandResult generate_data(const fs::path& out) {
+  return run_radar4d("generate " + quote(kScenes / "tent_dust_stand_clear.yaml") +
+                         " --frames 20 --split-ratios 1,0,0 --threads 2 --out " + quote(out),
+                     300);
+}
+CommandResult generate_mixed(const fs::path& out) {
+  return run_radar4d("generate " + quote(kScenes / "tent_dust_stand_clear.yaml") + " " +
+                         quote(kScenes / "mine_smoke_stand_clear.yaml") +
+                         " --frames 5 --split-ratios 1,0,0 --threads 2 --out " + quote(out),
+                     300);
+}
+
+// ctest runs every test case in a process of its own, so the acceptance run and all that uses its
+// checkpoint are one test case: the training is done once.
+class AcceptanceRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const CommandResult data = generate_data(data_dir());
+    ASSERT_EQ(data.exit_code, 0) << data.err;
+    const CommandResult mixed = generate_mixed(mixed_dir());
+    ASSERT_EQ(mixed.exit_code, 0) << mixed.err;
+    const double cpu_before = children_cpu_seconds();
+    trained_ = run_radar4d("train " + quote(data_dir()) + " " + kAcceptanceOptions + " --out " + quote(run_dir()), 900);
+    cpu_s_ = children_cpu_seconds() - cpu_before;
+    std::printf("[ acceptance ] radar4d train (tmva4d-cnn-3, width 0.125, 20 frames): %.1f s of CPU time\n", cpu_s_);
+    ASSERT_EQ(trained_.exit_code, 0) << trained_.err;
+  }
+  fs::path data_dir() const { return tmp_ / "data"; }
+  fs::path mixed_dir() const { return tmp_ / "mixed"; }
+  fs::path run_dir() const { return tmp_ / "run"; }
+  fs::path checkpoint() const { return run_dir() / "best.ckpt"; }
+
+  void check_person_dice_on_the_training_set() const;
+  void check_eval_table_and_tags() const;
+  void check_infer_on_the_dataset() const;
+  void check_infer_on_simulate_output() const;
+
+  TempDir tmp_;
+  CommandResult trained_;
+  double cpu_s_ = 0.0;
+};
+
+TEST_F(AcceptanceRun, Cnn3ReachesPersonDice09AndItsCheckpointEvaluatesAndInfers) {
+  {
+    SCOPED_TRACE("acceptance");
+    check_person_dice_on_the_training_set();
+  }
+  {
+    SCOPED_TRACE("eval table and --by");
+    check_eval_table_and_tags();
+  }
+  {
+    SCOPED_TRACE("infer on a Dataset4d");
+    check_infer_on_the_dataset();
+  }
+  {
+    SCOPED_TRACE("infer on simulate output");
+    check_infer_on_simulate_output();
+  }
+}
+
+void AcceptanceRun::check_person_dice_on_the_training_set() const {
+  for (const char* file : {"best.ckpt", "last.ckpt", "last.optimizer.pt", "log.csv", "curves.png", "summary.json"}) {
+    EXPECT_TRUE(fs::is_regular_file(run_dir() / file)) << file;
+  }
+  const nlohmann::json summary = read_json(run_dir() / "summary.json");
+  EXPECT_EQ(summary.at("validation_split"), "Train") << "the dataset has no Validation sequence";
+  EXPECT_THAT(trained_.err, HasSubstr("validating on the Train split"));
+  EXPECT_EQ(summary.at("train_samples"), 18) << "20 frames, T = 3";
+
+  const fs::path metrics_file = tmp_.path() / "metrics-train.json";
+  const CommandResult eval = run_radar4d("eval " + quote(data_dir()) + " --checkpoint " + quote(checkpoint()) +
+                                         " --split Train --threads 1 --out " + quote(metrics_file));
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  const nlohmann::json metrics = read_json(metrics_file);
+  const double dice = metrics.at("person").at("dice").get<double>();
+  std::printf("[ acceptance ] person Dice on Train %.4f (IoU %.4f, precision %.4f, recall %.4f) after %.1f s of CPU time\n",
+              dice, metrics.at("person").at("iou").get<double>(), metrics.at("person").at("precision").get<double>(),
+              metrics.at("person").at("recall").get<double>(), cpu_s_);
+  EXPECT_GE(dice, 0.9) << eval.out;
+  EXPECT_EQ(metrics.at("frames"), 18);
+}
+
+void AcceptanceRun::check_eval_table_and_tags() const {
+  const fs::path metrics_file = tmp_.path() / "by" / "metrics.json";
+  const CommandResult eval = run_radar4d("eval " + quote(mixed_dir()) + " --checkpoint " + quote(checkpoint()) +
+                                         " --split all --by environment --by action --batch 2 --threads 1 --out " +
+                                         quote(metrics_file));
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  const nlohmann::json metrics = read_json(metrics_file);
+  for (const char* cls : {"person", "background"}) {
+    for (const char* key : {"dice", "iou", "precision", "recall"}) {
+      const double value = metrics.at(cls).at(key).get<double>();
+      EXPECT_GE(value, 0.0) << cls << " " << key;
+      EXPECT_LE(value, 1.0) << cls << " " << key;
+    }
+  }
+  // The table's "all" row holds the file's person figures, to the four decimals printed.
+  std::smatch row;
+  ASSERT_TRUE(std::regex_search(eval.out, row, std::regex(R"(\nall\s+(\d+)\s+([0-9.]+)\s+([0-9.]+)\s+([0-9.]+)\s+([0-9.]+))")))
+      << eval.out;
+  EXPECT_EQ(std::stoi(row[1]), metrics.at("frames").get<int>());
+  EXPECT_NEAR(std::stod(row[2]), metrics.at("person").at("dice").get<double>(), 5e-5);
+  EXPECT_NEAR(std::stod(row[3]), metrics.at("person").at("iou").get<double>(), 5e-5);
+  EXPECT_NEAR(std::stod(row[4]), metrics.at("person").at("precision").get<double>(), 5e-5);
+  EXPECT_NEAR(std::stod(row[5]), metrics.at("person").at("recall").get<double>(), 5e-5);
+  // Per tag: the values of the two scenes, frames adding up to the total.
+  const nlohmann::json& environment = metrics.at("by").at("environment");
+  EXPECT_TRUE(environment.contains("tent") && environment.contains("mine")) << environment.dump();
+  for (const char* tag : {"environment", "action"}) {
+    int frames = 0;
+    for (const auto& [value, entry] : metrics.at("by").at(tag).items()) {
+      frames += entry.at("frames").get<int>();
+      EXPECT_THAT(eval.out, HasSubstr(std::string(tag) + "=" + value));
+    }
+    EXPECT_EQ(frames, metrics.at("frames").get<int>()) << tag;
+  }
+  EXPECT_EQ(metrics.at("frames"), 6) << "two sequences of 5 frames, T = 3";
+  EXPECT_EQ(metrics.at("by").at("action").at("stand").at("frames"), 6);
+
+  // Without --out the metrics go beside the checkpoint.
+  const CommandResult beside =
+      run_radar4d("eval " + quote(data_dir()) + " --checkpoint " + quote(checkpoint()) + " --split Train --threads 1");
+  ASSERT_EQ(beside.exit_code, 0) << beside.err;
+  EXPECT_TRUE(fs::is_regular_file(run_dir() / "metrics-Train.json"));
+}
+
+void AcceptanceRun::check_infer_on_the_dataset() const {
+  const fs::path out = tmp_.path() / "predictions";
+  const CommandResult infer =
+      run_radar4d("infer " + quote(data_dir()) + " --checkpoint " + quote(checkpoint()) + " --threads 1 --out " + quote(out));
+  ASSERT_EQ(infer.exit_code, 0) << infer.err;
+  const std::vector<std::string> files = list_tree(out);
+  EXPECT_EQ(files.size(), 36u) << "18 samples, two files each";
+  EXPECT_TRUE(fs::is_regular_file(out / "tent_dust_stand_clear" / "000002.mask.png"));
+  EXPECT_FALSE(fs::exists(out / "tent_dust_stand_clear" / "000001.mask.png")) << "frame 1 has one predecessor only";
+  const CommandResult check = run_command(std::string(RADAR4D_PYTHON) + " " + quote(kPredictionChecker) + " " + quote(out));
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  EXPECT_THAT(check.out, HasSubstr("ok 18 predictions"));
+}
+
+void AcceptanceRun::check_infer_on_simulate_output() const {
+  // Named as the dataset's sequence, so the predictions can be compared file for file.
+  const fs::path simulated = tmp_.path() / "sim" / "tent_dust_stand_clear";
+  const CommandResult sim =
+      run_radar4d("simulate " + quote(kScenes / "tent_dust_stand_clear.yaml") + " --frames 4 --out " + quote(simulated), 300);
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  const fs::path out = tmp_.path() / "sim-predictions";
+  const CommandResult infer =
+      run_radar4d("infer " + quote(simulated) + " --checkpoint " + quote(checkpoint()) + " --threads 1 --out " + quote(out));
+  ASSERT_EQ(infer.exit_code, 0) << infer.err;
+  EXPECT_THAT(infer.out, HasSubstr("2 frames predicted"));
+  EXPECT_FALSE(fs::exists(out / ".radar4d-projected")) << "the projected copy is removed";
+  const CommandResult check = run_command(std::string(RADAR4D_PYTHON) + " " + quote(kPredictionChecker) + " " + quote(out));
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  EXPECT_THAT(check.out, HasSubstr("ok 2 predictions"));
+  // Projected as the training set was, the simulated frames are the dataset's, and so are the
+  // predictions (same scene, seed and frames).
+  const fs::path dataset_predictions = tmp_.path() / "predictions";  // check_infer_on_the_dataset's
+  for (const std::string& file : list_tree(out)) {
+    ASSERT_TRUE(fs::exists(dataset_predictions / file)) << file;
+    EXPECT_TRUE(read_bytes(out / file) == read_bytes(dataset_predictions / file)) << file;
+  }
+}
+
+// The short runs share the small dataset, made per test process.
+class ShortRuns : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = new TempDir();
+    generated_ = new CommandResult(generate_mixed(mixed()));
+  }
+  static void TearDownTestSuite() {
+    delete generated_;
+    delete tmp_;
+  }
+  void SetUp() override { ASSERT_EQ(generated_->exit_code, 0) << generated_->err; }
+  static fs::path mixed() { return tmp_->path() / "mixed"; }
+
+  static TempDir* tmp_;
+  static CommandResult* generated_;
+};
+TempDir* ShortRuns::tmp_ = nullptr;
+CommandResult* ShortRuns::generated_ = nullptr;
+
+TEST_F(ShortRuns, TheSameSeedGivesTheSameBytesAndAResumedRunEndsWhereTheUninterruptedOneDoes) {
+  const std::string common = "train " + quote(mixed()) + " " + short_options() + " --val-every 2";
+  const fs::path a = tmp_->path() / "det-a", b = tmp_->path() / "det-b", resumed = tmp_->path() / "det-resumed";
+  const CommandResult run_a = run_radar4d(common + " --max-steps 4 --out " + quote(a), 300);
+  ASSERT_EQ(run_a.exit_code, 0) << run_a.err;
+  const CommandResult run_b = run_radar4d(common + " --max-steps 4 --out " + quote(b), 300);
+  ASSERT_EQ(run_b.exit_code, 0) << run_b.err;
+  for (const char* file : {"log.csv", "best.ckpt", "last.ckpt"}) {
+    EXPECT_TRUE(read_bytes(a / file) == read_bytes(b / file)) << file << " differs between two runs with one seed";
+  }
+  EXPECT_EQ(split_lines(read_text(a / "log.csv")).size(), 5u) << read_text(a / "log.csv");
+
+  // Two steps, then --resume to four: the same log and checkpoints as the four-step run.
+  const CommandResult first = run_radar4d(common + " --max-steps 2 --out " + quote(resumed), 300);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const CommandResult again = run_radar4d(common + " --max-steps 2 --out " + quote(resumed), 300);
+  EXPECT_EQ(again.exit_code, 2) << "an occupied run folder needs --resume";
+  EXPECT_THAT(again.err, HasSubstr("--resume"));
+  const CommandResult rest = run_radar4d(common + " --max-steps 4 --resume --out " + quote(resumed), 300);
+  ASSERT_EQ(rest.exit_code, 0) << rest.err;
+  EXPECT_EQ(read_json(resumed / "summary.json").at("resumed_from_step"), 2);
+  for (const char* file : {"log.csv", "best.ckpt", "last.ckpt"}) {
+    EXPECT_TRUE(read_bytes(a / file) == read_bytes(resumed / file)) << file << " differs after resuming";
+  }
+  // Resuming with another recipe is refused.
+  const CommandResult other = run_radar4d("train " + quote(mixed()) + " " + short_options("5e-4") +
+                                          " --val-every 2 --max-steps 6 --resume --out " + quote(resumed));
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_THAT(other.err, HasSubstr("learning_rate"));
+}
+
+TEST_F(ShortRuns, BadInputIsExitCode2NamingTheFileOrOption) {
+  const std::string dataset = quote(mixed());
+  auto expect_bad = [](const CommandResult& r, const std::string& named) {
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("radar4d: error: "));
+    EXPECT_THAT(r.err, HasSubstr(named));
+  };
+  TempDir tmp;
+  const CommandResult one_step =
+      run_radar4d("train " + dataset + " " + short_options() + " --max-steps 1 --out " + quote(tmp / "one-step"), 300);
+  ASSERT_EQ(one_step.exit_code, 0) << one_step.err;
+  const fs::path good = tmp / "one-step" / "last.ckpt";
+  // A truncated checkpoint.
+  const std::string bytes = read_bytes(good);
+  const fs::path truncated = tmp / "truncated.ckpt";
+  write_text(truncated, bytes.substr(0, bytes.size() / 2));
+  expect_bad(run_radar4d("eval " + dataset + " --checkpoint " + quote(truncated) + " --split Train"), truncated.string());
+  expect_bad(run_radar4d("infer " + dataset + " --checkpoint " + quote(truncated) + " --out " + quote(tmp / "p")),
+             truncated.string());
+  // Unknown and empty splits, unknown tags (the message lists the known ones).
+  expect_bad(run_radar4d("eval " + dataset + " --checkpoint " + quote(good) + " --split Tset"), "Tset");
+  expect_bad(run_radar4d("eval " + dataset + " --checkpoint " + quote(good) + " --split Test"), "no Test sequence");
+  const CommandResult tag = run_radar4d("eval " + dataset + " --checkpoint " + quote(good) + " --split Train --by weather");
+  expect_bad(tag, "weather");
+  EXPECT_THAT(tag.err, HasSubstr("environment"));
+  // Unknown variant, unknown loss, frames that do not fit, no CUDA.
+  const std::string train = "train " + dataset + " --out " + quote(tmp / "r") + " --max-steps 1 ";
+  expect_bad(run_radar4d(train + "--model tmva4d-cnn-4"), "tmva4d-cnn-4");
+  expect_bad(run_radar4d(train + "--model tmva4d-cnn-3 --loss dice"), "--loss");
+  expect_bad(run_radar4d(train + "--model tmva4d-cnn-3 --frames 5"), "--frames");
+  expect_bad(run_radar4d(train + "--model tmva4d-cnn-3 --device cuda"), "--device cuda");
+  // CNN-7 takes 7 frames; the sequences have 5.
+  expect_bad(run_radar4d(train + "--model tmva4d-cnn-7 --width 0.0625"), "T = 7");
+  EXPECT_FALSE(fs::exists(tmp / "r" / "log.csv"));
+  // A dataset with one view file deleted.
+  const fs::path broken = tmp / "broken";
+  fs::copy(mixed(), broken, fs::copy_options::recursive);
+  const fs::path view = broken / "Dataset4d" / "mine_smoke_stand_clear" / "elevation_doppler_processed" / "000003.npy";
+  ASSERT_TRUE(fs::remove(view));
+  expect_bad(run_radar4d("train " + quote(broken) + " " + short_options() + " --max-steps 1 --out " + quote(tmp / "r2")),
+             view.string());
+  expect_bad(run_radar4d("eval " + quote(broken) + " --checkpoint " + quote(good) + " --split Train"), view.string());
+}
+
+}  // namespace
+}  // namespace radar4d::testing
