@@ -2,16 +2,13 @@
 // metrics of a checkpoint on a split (infer/training/evaluation.hpp), printed as a table of class
 // person (overall, then per tag value) and written as JSON, by default beside the checkpoint as
 // metrics-<split>.json (so evaluating never drops a file into whatever folder the shell is in).
-#include <spdlog/spdlog.h>
-
 #include <cstdio>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "app/commands.hpp"
-#include "app/progress.hpp"
+#include "app/run_options.hpp"
 #include "infer/model/network_module.hpp"
 
 namespace radar4d::app {
@@ -38,14 +35,9 @@ int run_eval(EvalOptions& options) {
   request.metrics_out = options.out.empty()
                             ? request.checkpoint.parent_path() / ("metrics-" + request.split + ".json")
                             : std::filesystem::path(options.out);
-  std::optional<Progress> progress;
-  request.progress = [&](const infer::ProgressReport& report) {
-    if (!progress) progress.emplace("eval", static_cast<size_t>(report.total), "frames");
-    progress->advance(static_cast<size_t>(report.done), report.status);
-  };
-  request.notice = [](const std::string& message) { spdlog::warn("{}", message); };
+  RunReporter reporter(request.run, "eval", "frames");
   const infer::EvalResult result = infer::network_module().evaluate(request);
-  if (progress) progress->finish();
+  reporter.finish();
 
   const nlohmann::json& metrics = result.metrics;
   std::printf("class person, split %s\n", request.split.c_str());
@@ -74,8 +66,7 @@ Command add_eval_command(CLI::App& app) {
   cmd->add_option("--by", r.by, "Break the metrics down by these scene tags (seq_tags.json: environment, motion, ...)");
   cmd->add_option("--out", options->out, "metrics.json to write (default: CKPT's folder/metrics-<split>.json)");
   cmd->add_option("--batch", r.batch_size, "Samples per batch")->capture_default_str();
-  cmd->add_option("--threads", r.threads, "LibTorch threads (0: all cores)")->capture_default_str();
-  cmd->add_option("--device", r.device, "cpu or cuda")->capture_default_str();
+  add_run_options(*cmd, r.run);
   return [options]() { return run_eval(*options); };
 }
 

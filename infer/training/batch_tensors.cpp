@@ -85,4 +85,10 @@ torch::Device select_device(const std::string& name) {
   throw UsageError("--device: expected cpu or cuda, got '" + name + "'");
 }
 
+RunSetup start_run(const RunOptions& run) {
+  RunSetup setup{select_device(run.device), set_inference_threads(run.threads)};
+  keep_freed_memory_for_reuse();
+  return setup;
+}
+
 }  // namespace radar4d::infer

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "infer/heatmap/heatmaps.hpp"
+#include "infer/model/network_module.hpp"
 #include "infer/model/tmva4d.hpp"
 #include "infer/training/samples.hpp"
 
@@ -46,5 +47,14 @@ double for_each_prediction(Tmva4dNet& net, const Dataset4dIndex& dataset, std::s
 // "cpu" or "cuda". UsageError naming --device for anything else, and for cuda when this
 // LibTorch has no CUDA or sees no GPU.
 torch::Device select_device(const std::string& name);
+
+// What a run (train, eval, infer) computes on.
+struct RunSetup {
+  torch::Device device;
+  int threads;  // LibTorch's intra-op threads in effect
+};
+// Selects run.device, sets the threads (set_inference_threads) and keeps freed memory for reuse
+// (keep_freed_memory_for_reuse: a run allocates the same activations batch after batch).
+RunSetup start_run(const RunOptions& run);
 
 }  // namespace radar4d::infer

@@ -13,7 +13,6 @@
 #include "infer/dataset/dataset4d.hpp"
 #include "infer/metrics/segmentation_metrics.hpp"
 #include "infer/model/checkpoint.hpp"
-#include "infer/model/inference_net.hpp"
 #include "infer/training/batch_tensors.hpp"
 #include "infer/training/samples.hpp"
 
@@ -59,15 +58,14 @@ std::string tag_value(const Dataset4dIndex& dataset, const std::string& sequence
 
 EvalResult evaluate_tmva4d(const EvalRequest& request) {
   if (request.batch_size < 1) throw UsageError("--batch: expected at least 1");
-  const torch::Device device = select_device(request.device);
-  set_inference_threads(request.threads);
+  const torch::Device device = start_run(request.run).device;
   LoadedCheckpoint checkpoint = load_checkpoint(request.checkpoint);
   const Dataset4dIndex dataset = open_dataset4d(request.dataset);
   const int frames = checkpoint.net->variant().frames;
   const std::vector<SampleRef> samples = split_samples(dataset, request.split, frames);
   check_tags(dataset, request.by);
   const ViewNormalisation normalisation =
-      normalisation_for(checkpoint.meta, request.checkpoint.string(), dataset, request.notice);
+      normalisation_for(checkpoint.meta, request.checkpoint.string(), dataset, request.run.notice);
   checkpoint.net->to(device);
 
   // One matrix per sequence; the split's and each tag value's are sums of them.
@@ -87,7 +85,7 @@ EvalResult evaluate_tmva4d(const EvalRequest& request) {
                           ++frames_by_sequence[sequence];
                         }
                         done += batch.size();
-                        if (request.progress) request.progress({static_cast<std::int64_t>(done),
+                        if (request.run.progress) request.run.progress({static_cast<std::int64_t>(done),
                                                                 static_cast<std::int64_t>(samples.size()), ""});
                       });
 

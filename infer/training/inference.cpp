@@ -10,7 +10,6 @@
 #include "infer/dataset/dataset4d.hpp"
 #include "infer/dataset/npy.hpp"
 #include "infer/model/checkpoint.hpp"
-#include "infer/model/inference_net.hpp"
 #include "infer/training/batch_tensors.hpp"
 #include "infer/training/samples.hpp"
 #include "infer/training/training_images.hpp"
@@ -21,13 +20,12 @@ InferResult infer_tmva4d(const InferRequest& request) {
   namespace fs = std::filesystem;
   if (request.batch_size < 1) throw UsageError("--batch: expected at least 1");
   if (request.out.empty()) throw UsageError("--out: an output folder is needed");
-  const torch::Device device = select_device(request.device);
-  set_inference_threads(request.threads);
+  const torch::Device device = start_run(request.run).device;
   LoadedCheckpoint checkpoint = load_checkpoint(request.checkpoint);
   const Dataset4dIndex dataset = open_dataset4d(request.dataset, /*require_annotations=*/false);
   const std::vector<SampleRef> samples = split_samples(dataset, request.split, checkpoint.net->variant().frames);
   const ViewNormalisation normalisation =
-      normalisation_for(checkpoint.meta, request.checkpoint.string(), dataset, request.notice);
+      normalisation_for(checkpoint.meta, request.checkpoint.string(), dataset, request.run.notice);
   checkpoint.net->to(device);
 
   std::error_code ec;
@@ -55,8 +53,8 @@ InferResult infer_tmva4d(const InferRequest& request) {
           write_mask_png(fs::path(stem.string() + ".mask.png"), {kMaskSize, kMaskSize}, mask);
         }
         done += batch.size();
-        if (request.progress) {
-          request.progress({static_cast<std::int64_t>(done), static_cast<std::int64_t>(samples.size()), ""});
+        if (request.run.progress) {
+          request.run.progress({static_cast<std::int64_t>(done), static_cast<std::int64_t>(samples.size()), ""});
         }
       });
   InferResult result;

@@ -9,11 +9,12 @@ sums to 1 over axis 0, and whose argmax is the mask (person 255). Prints `ok N p
 exits with status 1 and a message otherwise.
 """
 import os
-import struct
 import sys
-import zlib
 
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "infer"))
+from read_png16 import read_gray  # noqa: E402  (the tests' independent PNG decoder)
 
 
 def fail(message):
@@ -21,48 +22,9 @@ def fail(message):
     sys.exit(1)
 
 
-def paeth(a, b, c):
-    p = a + b - c
-    pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-    if pa <= pb and pa <= pc:
-        return a
-    return b if pb <= pc else c
-
-
 def read_gray8_png(path):
-    data = open(path, "rb").read()
-    if data[:8] != b"\x89PNG\r\n\x1a\n":
-        fail("%s: not a PNG" % path)
-    pos, idat, header = 8, b"", None
-    while pos < len(data):
-        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        body = data[pos + 8:pos + 8 + length]
-        if zlib.crc32(kind + body) != struct.unpack(">I", data[pos + 8 + length:pos + 12 + length])[0]:
-            fail("%s: bad CRC in %s" % (path, kind))
-        if kind == b"IHDR":
-            header = struct.unpack(">IIBBBBB", body)
-        elif kind == b"IDAT":
-            idat += body
-        elif kind == b"IEND":
-            break
-        pos += 12 + length
-    width, height, depth, colour, _, _, interlace = header
-    if depth != 8 or colour != 0 or interlace != 0:
-        fail("%s: expected 8-bit grayscale, not interlaced (depth %d, colour type %d)" % (path, depth, colour))
-    raw = zlib.decompress(idat)
-    rows, previous = [], bytearray(width)
-    for r in range(height):
-        kind = raw[r * (width + 1)]
-        line = bytearray(raw[r * (width + 1) + 1:(r + 1) * (width + 1)])
-        for i in range(width):
-            left = line[i - 1] if i > 0 else 0
-            up = previous[i]
-            up_left = previous[i - 1] if i > 0 else 0
-            predictor = [0, left, up, (left + up) // 2, paeth(left, up, up_left)][kind]
-            line[i] = (line[i] + predictor) & 0xFF
-        rows.append(bytes(line))
-        previous = line
-    return np.frombuffer(b"".join(rows), dtype=np.uint8).reshape(height, width)
+    _, rows = read_gray(path, depth=8)
+    return np.array(rows, dtype=np.uint8)
 
 
 def main():

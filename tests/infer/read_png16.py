@@ -7,7 +7,7 @@ Checks the signature and every chunk's CRC, inflates the IDAT stream and undoes 
 row filters itself. Prints `WIDTH HEIGHT BIT_DEPTH COLOR_TYPE`, then either one line per image
 row with one decimal value per pixel, or with --histogram one `VALUE COUNT` line per distinct
 value, ascending. Exits with status 1 and a message on stderr for anything but a non-interlaced
-16-bit grayscale PNG.
+16-bit grayscale PNG. Other tests import read_gray() for 8-bit grayscale files too.
 """
 import struct
 import sys
@@ -27,7 +27,8 @@ def paeth(a, b, c):
     return b if pb <= pc else c
 
 
-def read(path):
+def read_gray(path, depth=16):
+    """(IHDR fields, rows of pixel values) of a non-interlaced grayscale PNG of `depth` bits (8 or 16)."""
     with open(path, "rb") as f:
         data = f.read()
     if data[:8] != b"\x89PNG\r\n\x1a\n":
@@ -50,11 +51,12 @@ def read(path):
         at += 12 + length
     if header is None:
         fail("no IHDR chunk")
-    width, height, depth, color, _, _, interlace = header
-    if depth != 16 or color != 0 or interlace != 0:
-        fail("not a non-interlaced 16-bit grayscale PNG (depth %d, colour type %d)" % (depth, color))
+    width, height, _, color, _, _, interlace = header
+    if header[2] != depth or color != 0 or interlace != 0:
+        fail("%s: not a non-interlaced %d-bit grayscale PNG (depth %d, colour type %d)" % (path, depth, header[2], color))
     raw = zlib.decompress(idat)
-    bpp, stride = 2, 2 * width
+    bpp = depth // 8
+    stride = bpp * width
     if len(raw) != height * (stride + 1):
         fail("image data has %d bytes, expected %d" % (len(raw), height * (stride + 1)))
     rows, previous = [], bytearray(stride)
@@ -75,7 +77,7 @@ def read(path):
                 line[i] = (line[i] + paeth(left, up, up_left)) & 0xFF
             elif kind != 0:
                 fail("unknown row filter %d" % kind)
-        rows.append(struct.unpack(">%dH" % width, bytes(line)))
+        rows.append(struct.unpack(">%d%s" % (width, "H" if bpp == 2 else "B"), bytes(line)))
         previous = line
     return header, rows
 
@@ -83,7 +85,7 @@ def read(path):
 def main():
     if len(sys.argv) not in (2, 3) or (len(sys.argv) == 3 and sys.argv[2] != "--histogram"):
         fail("usage: read_png16.py FILE [--histogram]")
-    (width, height, depth, color, _, _, _), rows = read(sys.argv[1])
+    (width, height, depth, color, _, _, _), rows = read_gray(sys.argv[1])
     out = ["%d %d %d %d" % (width, height, depth, color)]
     if len(sys.argv) == 3:
         counts = {}
@@ -96,4 +98,5 @@ def main():
     sys.stdout.write("\n".join(out) + "\n")
 
 
-main()
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,36 @@
+// What train, eval and infer share on the command line: --threads and --device, and the
+// network module's reports shown as a progress bar and warnings.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+
+#include "app/progress.hpp"
+#include "infer/model/network_module.hpp"
+
+namespace radar4d::app {
+
+// Adds --threads and --device to `command`, parsed into `run`.
+void add_run_options(CLI::App& command, infer::RunOptions& run);
+
+// Connects run.progress to a progress bar of `what` counting `unit` (made at the first report,
+// when the total is known) and run.notice to warnings, for as long as it lives; finish() ends
+// the bar. Not copyable: the callbacks point at it.
+class RunReporter {
+ public:
+  RunReporter(infer::RunOptions& run, std::string what, std::string unit);
+  ~RunReporter();
+  RunReporter(const RunReporter&) = delete;
+  RunReporter& operator=(const RunReporter&) = delete;
+  void finish();
+
+ private:
+  infer::RunOptions& run_;
+  std::string what_;
+  std::string unit_;
+  std::optional<Progress> bar_;
+};
+
+}  // namespace radar4d::app
