@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(RADAR4D_BUILD_TESTS "Build the test suite" ON)
 option(RADAR4D_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(RADAR4D_SLOW_TESTS "Also register the slow tests (label slow), which the default run leaves out" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 reports false -Wrestrict overlaps in std::string concatenation (GCC bug 105329).
@@ -25,18 +26,41 @@ endif()
 set(RADAR4D_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 
+# RADAR4D_INFER_ONLY: infer/'s networks with training, evaluation and inference, and a radar4d
+# with only models, train, eval and infer, from LibTorch and header-only libraries alone (no
+# Embree, assimp, OpenCV, PCL, yaml-cpp, TBB or OSMesa): for a GPU machine that has nothing else.
+option(RADAR4D_INFER_ONLY "Build only infer/ and radar4d models/train/eval/infer (LibTorch and header-only libraries)" OFF)
+
+find_package(Torch REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(xtensor REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+if(RADAR4D_INFER_ONLY)
+  # spdlog and fmt as headers: no libspdlog.so or libfmt.so to install beside the binary.
+  find_package(fmt REQUIRED)
+  find_path(RADAR4D_SPDLOG_INCLUDE_DIR spdlog/spdlog.h REQUIRED)
+  add_library(radar4d_logging INTERFACE)
+  target_include_directories(radar4d_logging SYSTEM INTERFACE ${RADAR4D_SPDLOG_INCLUDE_DIR})
+  target_compile_definitions(radar4d_logging INTERFACE SPDLOG_FMT_EXTERNAL)
+  target_link_libraries(radar4d_logging INTERFACE fmt::fmt-header-only Threads::Threads)
+
+  add_subdirectory(core)
+  add_subdirectory(infer)
+  add_subdirectory(app)
+  # The tests and benchmarks need the simulator; the full build runs them.
+  return()
+endif()
+
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(assimp REQUIRED)
 find_package(yaml-cpp REQUIRED)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
-find_package(xtensor REQUIRED)
-find_package(Torch REQUIRED)
 
 add_library(radar4d_logging INTERFACE)
 target_link_libraries(radar4d_logging INTERFACE spdlog::spdlog)

@@ -3,6 +3,7 @@
 // holding one), or recorded PCD sequences / `radar4d simulate` output: those are first projected
 // (app/recorded_projection.hpp) with the checkpoint's point statistics and realization, so new
 // data is binned exactly as the training set was, into DIR/.radar4d-projected, removed afterwards.
+// The infer-only build (RADAR4D_INFER_ONLY) has no PCD or image readers: Dataset4d input only.
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
@@ -12,8 +13,10 @@
 #include <system_error>
 
 #include "app/commands.hpp"
-#include "app/progress.hpp"
+#include "app/run_options.hpp"
+#ifndef RADAR4D_INFER_ONLY
 #include "app/recorded_projection.hpp"
+#endif
 #include "core/error.hpp"
 #include "infer/dataset/dataset4d.hpp"
 #include "infer/model/network_module.hpp"
@@ -57,6 +60,7 @@ class ProjectedInput {
   fs::path folder_;
 };
 
+#ifndef RADAR4D_INFER_ONLY
 // The recorded input projected as the checkpoint's training set was.
 void project_for_checkpoint(const InferOptions& options, const fs::path& folder) {
   const nlohmann::json meta = infer::network_module().describe_checkpoint(options.checkpoint).meta;
@@ -88,6 +92,8 @@ void project_for_checkpoint(const InferOptions& options, const fs::path& folder)
   project_recorded_sequences(projection);
 }
 
+#endif
+
 int run_infer(InferOptions& options) {
   infer::InferRequest& request = options.request;
   request.checkpoint = options.checkpoint;
@@ -104,18 +110,19 @@ int run_infer(InferOptions& options) {
     if (!fs::is_directory(options.input, ec)) {
       throw InputError(options.input, 0, "no such folder (expected a Dataset4d dataset, PCD sequences or radar4d simulate output)");
     }
+#ifdef RADAR4D_INFER_ONLY
+    throw InputError(options.input, 0,
+                     "not a Dataset4d dataset; this infer-only build reads no PCD sequences (project them with a "
+                     "full build's radar4d project, or with radar4d infer there)");
+#else
     projected.emplace(request.out / ".radar4d-projected");
     project_for_checkpoint(options, projected->folder());
     request.dataset = projected->folder();
+#endif
   }
-  std::optional<Progress> progress;
-  request.progress = [&](const infer::ProgressReport& report) {
-    if (!progress) progress.emplace("infer", static_cast<size_t>(report.total), "frames");
-    progress->advance(static_cast<size_t>(report.done), report.status);
-  };
-  request.notice = [](const std::string& message) { spdlog::warn("{}", message); };
+  RunReporter reporter(request.run, "infer", "frames");
   const infer::InferResult result = infer::network_module().infer(request);
-  if (progress) progress->finish();
+  reporter.finish();
   std::printf("%lld frames predicted into %s (network %.1f ms per frame)\n", static_cast<long long>(result.frames),
               request.out.string().c_str(), result.milliseconds_per_frame);
   std::fflush(stdout);
@@ -139,8 +146,7 @@ Command add_infer_command(CLI::App& app) {
   cmd->add_option("--layout", options->layout, "PCD layout of recorded input: auto, radar4d, sensrad or projected")
       ->capture_default_str();
   cmd->add_option("--batch", r.batch_size, "Samples per batch")->capture_default_str();
-  cmd->add_option("--threads", r.threads, "LibTorch threads (0: all cores)")->capture_default_str();
-  cmd->add_option("--device", r.device, "cpu or cuda")->capture_default_str();
+  add_run_options(*cmd, r.run);
   return [options]() { return run_infer(*options); };
 }
 

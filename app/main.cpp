@@ -32,11 +32,13 @@ int main(int argc, char** argv) {
 
   std::map<CLI::App*, radar4d::app::Command> commands;
   auto add = [&](radar4d::app::Command command) { commands[app.get_subcommands({}).back()] = std::move(command); };
+#ifndef RADAR4D_INFER_ONLY
   add(radar4d::app::add_simulate_command(app));
   add(radar4d::app::add_generate_command(app));
   add(radar4d::app::add_project_command(app));
   add(radar4d::app::add_render_command(app));
   add(radar4d::app::add_golden_command(app));
+#endif
   add(radar4d::app::add_models_command(app));
   add(radar4d::app::add_train_command(app));
   add(radar4d::app::add_eval_command(app));
@@ -49,7 +51,12 @@ int main(int argc, char** argv) {
     return false;
   };
   if (argc > 1 && argv[1][0] != '-' && !is_subcommand(argv[1])) {
+#ifdef RADAR4D_INFER_ONLY
+    return fail(2, std::string("unknown command '") + argv[1] +
+                       "' (this radar4d is the infer-only build: models, train, eval, infer; see radar4d --help)");
+#else
     return fail(2, std::string("unknown command '") + argv[1] + "' (see radar4d --help)");
+#endif
   }
   try {
     app.parse(argc, argv);

@@ -33,3 +33,16 @@ add_dependencies(test_generate radar4d)
 radar4d_add_test(test_train_eval_infer SOURCES test_train_eval_infer.cpp LIBS nlohmann_json::nlohmann_json GTest::gmock
                  LABELS training)
 add_dependencies(test_train_eval_infer radar4d)
+
+# The infer-only configuration (RADAR4D_INFER_ONLY): it configures with the full build's other
+# packages made unfindable, links only LibTorch and the system, and builds its torch-free
+# libraries. With RADAR4D_SLOW_TESTS=ON also the whole of it (minutes of LibTorch compiling),
+# its binaries' direct dependencies checked, and models, train, eval and infer run.
+add_test(NAME infer_only_build
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_infer_only_build.sh ${RADAR4D_ROOT} ${CMAKE_BINARY_DIR}/infer-only-quick)
+if(RADAR4D_SLOW_TESTS)
+  add_test(NAME infer_only_build_full
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_infer_only_build.sh ${RADAR4D_ROOT} ${CMAKE_BINARY_DIR}/infer-only-full full
+                   $<TARGET_FILE:radar4d>)
+  set_tests_properties(infer_only_build_full PROPERTIES TIMEOUT 3600 LABELS slow)
+endif()
