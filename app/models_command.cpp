@@ -53,7 +53,7 @@ int run_models(const ModelsOptions& options) {
   return 0;
 }
 
-// "tmva4d-cnn-5, width 1, 5 frames: 252 tensors, 7,723,650 trainable parameters"
+// "tmva4d-cnn-5, width 1, 5 frames: 401 tensors, 7,723,650 trainable parameters"
 std::string summary_line(const infer::CheckpointSummary& summary) {
   char width[32];
   std::snprintf(width, sizeof width, "%g", summary.width);
@@ -104,6 +104,10 @@ Command add_models_command(CLI::App& app) {
   import_cmd->add_option("--model", options->import.variant, "The variant it belongs to, e.g. tmva4d-cnn-5")
       ->required();
   import_cmd->add_option("--width", options->import.width, "Its width multiplier, in (0, 4]")->capture_default_str();
+  import_cmd
+      ->add_option("--convlstm-time-padding", options->import.convlstm_time_padding,
+                   "tmva4d-convlstm: time padding of its 3D blocks, 0 or 1")
+      ->capture_default_str();
   import_cmd->add_option("--out", options->import.out, "The native checkpoint to write")->required();
 
   CLI::App* export_cmd =

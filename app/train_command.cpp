@@ -1,14 +1,11 @@
 // radar4d train DATASET --model VARIANT --out RUNDIR [...]: trains a TMVA4D variant through the
 // network module (infer/training/trainer.hpp has the run folder's files).
-#include <spdlog/spdlog.h>
-
 #include <cstdio>
 #include <memory>
-#include <optional>
 #include <string>
 
 #include "app/commands.hpp"
-#include "app/progress.hpp"
+#include "app/run_options.hpp"
 #include "core/error.hpp"
 #include "infer/model/network_module.hpp"
 #include "infer/model/variants.hpp"
@@ -33,14 +30,9 @@ int run_train(TrainOptions& options) {
   infer::tmva4d_variant(request.variant);  // an unknown variant fails before the module loads
   infer::scaled_channels(128, request.width);
 
-  std::optional<Progress> progress;
-  request.progress = [&](const infer::ProgressReport& report) {
-    if (!progress) progress.emplace("train", static_cast<size_t>(report.total), "steps");
-    progress->advance(static_cast<size_t>(report.done), report.status);
-  };
-  request.notice = [](const std::string& message) { spdlog::warn("{}", message); };
+  RunReporter reporter(request.run, "train", "steps");
   const infer::TrainResult result = infer::network_module().train(request);
-  if (progress) progress->finish();
+  reporter.finish();
 
   const nlohmann::json& best = result.summary.at("best");
   std::printf("trained %s (width %g) for %lld steps\n", request.variant.c_str(), request.width,
@@ -71,6 +63,9 @@ Command add_train_command(CLI::App& app) {
                   "Run folder: best.ckpt, last.ckpt, last.optimizer.pt, log.csv, curves.png, summary.json")
       ->required();
   cmd->add_option("--width", r.width, "Width multiplier of the 128-filter layers, in (0, 4]")->capture_default_str();
+  cmd->add_option("--convlstm-time-padding", r.convlstm_time_padding,
+                  "tmva4d-convlstm: time padding of its 3D blocks (1 keeps T = 5 for the ConvLSTMs, 0 gives 1)")
+      ->capture_default_str();
   cmd->add_option("--loss", r.loss, "Loss: wce, sdice or wce_w10sdice")->capture_default_str();
   cmd->add_option("--epochs", r.epochs, "Epochs")->capture_default_str();
   cmd->add_option("--batch", r.batch_size, "Samples per batch (a batch never mixes sequences)")->capture_default_str();
@@ -89,8 +84,7 @@ Command add_train_command(CLI::App& app) {
   cmd->add_option("--max-steps", r.max_steps, "Stop after N optimizer steps (0: all epochs)")->capture_default_str();
   cmd->add_flag("--resume", r.resume, "Continue the run in --out from its last.ckpt");
   cmd->add_option("--seed", r.seed, "Seed of the initialisation, batch order and flips")->capture_default_str();
-  cmd->add_option("--threads", r.threads, "LibTorch threads (0: all cores)")->capture_default_str();
-  cmd->add_option("--device", r.device, "cpu or cuda")->capture_default_str();
+  add_run_options(*cmd, r.run);
   return [options]() { return run_train(*options); };
 }
 

@@ -140,6 +140,7 @@ struct CheckpointShape {
   std::string variant;
   double width = 1.0;
   std::int64_t classes = 2;
+  std::int64_t convlstm_time_padding = 1;  // absent: the spec's 1
 };
 
 CheckpointShape checked_meta(const nlohmann::json& meta, const std::string& file) {
@@ -166,12 +167,26 @@ CheckpointShape checked_meta(const nlohmann::json& meta, const std::string& file
   } catch (const UsageError& e) {
     fail(e.what());
   }
+  if (meta.contains("convlstm_time_padding")) {
+    const nlohmann::json& padding = meta["convlstm_time_padding"];
+    if (!padding.is_number_integer()) fail("\"convlstm_time_padding\" must be an integer");
+    shape.convlstm_time_padding = padding.get<std::int64_t>();
+  }
   const auto frames = meta["frames"].get<std::int64_t>();
   if (frames != variant->frames) {
     fail("\"frames\" is " + std::to_string(frames) + ", but " + variant->name + " takes " +
          std::to_string(variant->frames) + " frames");
   }
   return shape;
+}
+
+// The network the metadata describes; InputError naming the file for a padding the variant refuses.
+Tmva4dNet network_of(const CheckpointShape& shape, const std::string& file) {
+  try {
+    return Tmva4dNet(Tmva4dOptions{shape.variant, shape.width, shape.classes, shape.convlstm_time_padding});
+  } catch (const UsageError& e) {
+    throw InputError(file, 0, std::string("checkpoint metadata: ") + e.what());
+  }
 }
 
 // `meta` with the entries every checkpoint has, taken from the net.
@@ -181,6 +196,7 @@ nlohmann::json with_network_meta(nlohmann::json meta, Tmva4dNet& net) {
   meta["width"] = net->width();
   meta["classes"] = net->ea_final->weight.size(0);
   meta["frames"] = net->variant().frames;
+  if (net->variant().temporal == TemporalKind::kConvLstm) meta["convlstm_time_padding"] = net->convlstm_time_padding();
   return meta;
 }
 
@@ -246,7 +262,7 @@ LoadedCheckpoint load_checkpoint(const fs::path& file) {
   if (!state_dict || state_dict->kind != Kind::kDict)
     throw InputError(name, 0, "the checkpoint has no \"state_dict\" dict");
 
-  Tmva4dNet net(Tmva4dOptions{shape.variant, shape.width, shape.classes});
+  Tmva4dNet net = network_of(shape, name);
   assign_state_dict(net, state_dict_tensors(*state_dict, name, /*nested=*/false), name);
   net->eval();
   return {net, std::move(meta)};
@@ -321,7 +337,7 @@ CheckpointSummary import_checkpoint(const ImportRequest& request) {
   const auto final_weight = tensors.find("ea_final.weight");
   const std::int64_t classes =
       final_weight != tensors.end() && final_weight->second.dim() == 4 ? final_weight->second.size(0) : 2;
-  Tmva4dNet net(Tmva4dOptions{request.variant, request.width, classes});
+  Tmva4dNet net(Tmva4dOptions{request.variant, request.width, classes, request.convlstm_time_padding});
   assign_state_dict(net, tensors, request.state_dict.string());
   const nlohmann::json meta = with_network_meta({{"imported_from", request.state_dict.filename().string()}}, net);
   save_checkpoint(request.out, net, meta);

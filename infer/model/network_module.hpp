@@ -37,6 +37,7 @@ struct ImportRequest {
   std::string variant;
   double width = 1.0;
   std::filesystem::path out;         // the native checkpoint
+  int convlstm_time_padding = 1;     // tmva4d-convlstm only (infer/model/tmva4d.hpp)
 };
 
 // How training mirrors samples (tmva4d.md, "Training").
@@ -73,10 +74,19 @@ using ProgressCallback = std::function<void(const ProgressReport&)>;
 // Train"); the CLI logs it as a warning.
 using NoticeCallback = std::function<void(const std::string&)>;
 
+// Where and how a long run (train, eval, infer) computes, and how it reports.
+struct RunOptions {
+  int threads = 0;             // LibTorch threads; 0 = the machine's cores
+  std::string device = "cpu";  // cpu or cuda
+  ProgressCallback progress;
+  NoticeCallback notice;
+};
+
 struct TrainRequest {
   std::filesystem::path dataset;     // a Dataset4d folder (or the folder holding it)
   std::string variant = "tmva4d-cnn-5";
   double width = 1.0;
+  int convlstm_time_padding = 1;     // tmva4d-convlstm only (infer/model/tmva4d.hpp)
   std::filesystem::path run_dir;
   std::string loss = "wce_w10sdice";  // wce, sdice, wce_w10sdice
   int epochs = 36;
@@ -91,10 +101,7 @@ struct TrainRequest {
   std::int64_t max_steps = 0;        // 0 = epochs × steps per epoch
   bool resume = false;               // continue the run in run_dir from its last checkpoint
   std::uint64_t seed = 1;
-  int threads = 0;                   // 0 = the machine's cores
-  std::string device = "cpu";        // cpu or cuda
-  ProgressCallback progress;
-  NoticeCallback notice;
+  RunOptions run;
 };
 
 struct TrainResult {
@@ -112,10 +119,7 @@ struct EvalRequest {
   std::vector<std::string> by;       // scene tags to break the metrics down by
   std::filesystem::path metrics_out; // metrics.json; empty = none
   int batch_size = 4;
-  int threads = 0;
-  std::string device = "cpu";
-  ProgressCallback progress;
-  NoticeCallback notice;
+  RunOptions run;
 };
 
 struct EvalResult {
@@ -128,10 +132,7 @@ struct InferRequest {
   std::filesystem::path out;         // OUT/<sequence>/<frame>.mask.png and .probs.npy
   std::string split = "all";
   int batch_size = 4;
-  int threads = 0;
-  std::string device = "cpu";
-  ProgressCallback progress;
-  NoticeCallback notice;
+  RunOptions run;
 };
 
 struct InferResult {

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/error.hpp"
+
 namespace radar4d::infer {
 namespace {
 
@@ -144,7 +146,7 @@ torch::Tensor AsppBlockImpl::forward(torch::Tensor x) {
 }
 
 EncodingBranchImpl::EncodingBranchImpl(const VariantInfo& variant, RadarView view_, std::int64_t filters,
-                                       std::int64_t lstm_hidden)
+                                       std::int64_t lstm_hidden, std::int64_t convlstm_time_padding)
     : temporal(variant.temporal), view(view_) {
   const auto [height, width] = view_size(view);
   std::int64_t channels = filters;  // channels the temporal block hands to double_conv_block2
@@ -159,7 +161,8 @@ EncodingBranchImpl::EncodingBranchImpl(const VariantInfo& variant, RadarView vie
       break;
     }
     case TemporalKind::kConvLstm:
-      conv3d_block1 = register_module("double_3dconv_block1", Conv3dBlocks(1, filters, 2, 1));
+      conv3d_block1 =
+          register_module("double_3dconv_block1", Conv3dBlocks(1, filters, 2, convlstm_time_padding));
       convlstm1 = register_module("convlstm1", ConvLstm(filters, filters, height, width));
       convlstm2 = register_module("convlstm2", ConvLstm(filters, filters, height, width));
       break;
@@ -208,8 +211,16 @@ std::pair<torch::Tensor, torch::Tensor> EncodingBranchImpl::forward(torch::Tenso
 }
 
 Tmva4dNetImpl::Tmva4dNetImpl(const Tmva4dOptions& options)
-    : variant_(&tmva4d_variant(options.variant)), width_(options.width), filters_(scaled_channels(128, options.width)) {
+    : variant_(&tmva4d_variant(options.variant)),
+      width_(options.width),
+      filters_(scaled_channels(128, options.width)),
+      convlstm_time_padding_(options.convlstm_time_padding) {
   if (options.classes < 1) throw std::invalid_argument("TMVA4D: classes must be at least 1");
+  if (variant_->temporal == TemporalKind::kConvLstm ? (convlstm_time_padding_ != 0 && convlstm_time_padding_ != 1)
+                                                    : convlstm_time_padding_ != 1) {
+    throw UsageError("ConvLSTM time padding " + std::to_string(convlstm_time_padding_) + ": " + variant_->name +
+                     (variant_->temporal == TemporalKind::kConvLstm ? " takes 0 or 1" : " has no such option (only 1)"));
+  }
   const std::int64_t f = filters_;
   const std::int64_t h = variant_->lstm_hidden > 0 ? scaled_channels(variant_->lstm_hidden, width_) : 0;
   EncodingBranch* branches[] = {&ea_encoding_branch, &da_encoding_branch, &ed_encoding_branch, &er_encoding_branch,
@@ -219,7 +230,7 @@ Tmva4dNetImpl::Tmva4dNetImpl(const Tmva4dOptions& options)
                         &er_single_conv_block1_1x1, &ra_single_conv_block1_1x1};
   for (std::size_t v = 0; v < kRadarViews.size(); ++v) {
     const std::string prefix = view_prefix(kRadarViews[v]);
-    *branches[v] = register_module(prefix + "_encoding_branch", EncodingBranch(*variant_, kRadarViews[v], f, h));
+    *branches[v] = register_module(prefix + "_encoding_branch", EncodingBranch(*variant_, kRadarViews[v], f, h, convlstm_time_padding_));
   }
   for (std::size_t v = 0; v < kRadarViews.size(); ++v) {
     *aspps[v] = register_module(std::string(view_prefix(kRadarViews[v])) + "_aspp_block", AsppBlock(f, f));

@@ -105,7 +105,8 @@ TORCH_MODULE(AsppBlock);
 // One view's encoder: temporal block, first pooling to 128×128, DoubleConvBlock, MaxPool to
 // 64×64 (x2, the ASPP input) and a 1×1 ConvBlock (x3, the latent).
 struct EncodingBranchImpl : torch::nn::Module {
-  EncodingBranchImpl(const VariantInfo& variant, RadarView view, std::int64_t filters, std::int64_t lstm_hidden);
+  EncodingBranchImpl(const VariantInfo& variant, RadarView view, std::int64_t filters, std::int64_t lstm_hidden,
+                     std::int64_t convlstm_time_padding = 1);
   // (B, 1, T, H, W) → {x2, x3}, each (B, f, 64, 64).
   std::pair<torch::Tensor, torch::Tensor> forward(torch::Tensor x);
 
@@ -124,10 +125,14 @@ struct Tmva4dOptions {
   std::string variant = "tmva4d-cnn-5";
   double width = 1.0;
   std::int64_t classes = 2;
+  // TMVA4D-ConvLSTM only: the time padding of its two 3D blocks. 1 (the spec's) keeps T = 5 for
+  // the ConvLSTMs; 0 shortens it to 1 as in CNN-5 (same parameters). Other variants take 1 only.
+  std::int64_t convlstm_time_padding = 1;
 };
 
 struct Tmva4dNetImpl : torch::nn::Module {
-  // Throws radar4d::UsageError for an unknown variant or a width outside (0, 4].
+  // Throws radar4d::UsageError for an unknown variant, a width outside (0, 4] or a ConvLSTM
+  // time padding other than 0 or 1 (other than 1 for a variant without ConvLSTM 3D blocks).
   explicit Tmva4dNetImpl(const Tmva4dOptions& options);
 
   // Each view (B, 1, T, H, W) with the variant's T and the view's H×W → logits (B, K, 128, 128)
@@ -137,6 +142,7 @@ struct Tmva4dNetImpl : torch::nn::Module {
   const VariantInfo& variant() const { return *variant_; }
   double width() const { return width_; }
   std::int64_t filters() const { return filters_; }
+  std::int64_t convlstm_time_padding() const { return convlstm_time_padding_; }
 
   EncodingBranch ea_encoding_branch{nullptr}, da_encoding_branch{nullptr}, ed_encoding_branch{nullptr},
       er_encoding_branch{nullptr}, ra_encoding_branch{nullptr};
@@ -155,6 +161,7 @@ struct Tmva4dNetImpl : torch::nn::Module {
   const VariantInfo* variant_;
   double width_;
   std::int64_t filters_;
+  std::int64_t convlstm_time_padding_;
 };
 TORCH_MODULE(Tmva4dNet);
 

@@ -17,7 +17,6 @@
 #include "infer/dataset/dataset4d.hpp"
 #include "infer/metrics/segmentation_metrics.hpp"
 #include "infer/model/checkpoint.hpp"
-#include "infer/model/inference_net.hpp"
 #include "infer/model/losses.hpp"
 #include "infer/model/tmva4d.hpp"
 #include "infer/training/batch_tensors.hpp"
@@ -192,6 +191,11 @@ TrainResult train_tmva4d(const TrainRequest& request) {
   check_request(request);
   const VariantInfo& variant = tmva4d_variant(request.variant);
   scaled_channels(128, request.width);  // rejects a bad width before any work
+  if (variant.temporal == TemporalKind::kConvLstm ? request.convlstm_time_padding < 0 || request.convlstm_time_padding > 1
+                                                 : request.convlstm_time_padding != 1) {
+    throw UsageError("--convlstm-time-padding " + std::to_string(request.convlstm_time_padding) + ": " +
+                     (variant.temporal == TemporalKind::kConvLstm ? "expected 0 or 1" : "applies to tmva4d-convlstm only"));
+  }
   const int frames = request.frames == 0 ? variant.frames : request.frames;
   if (frames != variant.frames) {
     throw UsageError("--frames " + std::to_string(request.frames) + ": " + variant.name + " takes T = " +
@@ -206,10 +210,11 @@ TrainResult train_tmva4d(const TrainRequest& request) {
   if (!request.realization.empty() && !realization_from_string(request.realization)) {
     throw UsageError("--realization: unknown '" + request.realization + "'");
   }
-  const torch::Device device = select_device(request.device);
-  const int threads = set_inference_threads(request.threads);
+  const RunSetup setup = start_run(request.run);
+  const torch::Device device = setup.device;
+  const int threads = setup.threads;
   auto notice = [&](const std::string& message) {
-    if (request.notice) request.notice(message);
+    if (request.run.notice) request.run.notice(message);
   };
 
   const Dataset4dIndex dataset = open_dataset4d(request.dataset);
@@ -247,7 +252,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
 
   // What fixes the run's path (the checkpoints record it, and --resume must match it) and what
   // only says how far it goes or how often it is looked at (the summary records that).
-  const json config = {{"variant", variant.name},
+  json config = {{"variant", variant.name},
                        {"width", request.width},
                        {"frames", frames},
                        {"loss", std::string(to_string(*loss_kind))},
@@ -257,6 +262,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
                        {"lr_decay_epochs", request.lr_decay_epochs},
                        {"flips", std::string(to_string(request.flips))},
                        {"seed", request.seed}};
+  if (variant.temporal == TemporalKind::kConvLstm) config["convlstm_time_padding"] = request.convlstm_time_padding;
   const json extent = {{"epochs", request.epochs},
                        {"max_steps", request.max_steps},
                        {"validation_every_steps", request.validation_every_steps}};
@@ -298,7 +304,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
       throw UsageError(run_dir.string() + " already holds a training run: pass --resume to continue it, or choose another --out");
     }
     torch::manual_seed(request.seed);
-    net = Tmva4dNet(Tmva4dOptions{variant.name, request.width, 2});
+    net = Tmva4dNet(Tmva4dOptions{variant.name, request.width, 2, request.convlstm_time_padding});
   }
   fs::create_directories(run_dir, ec);
   if (ec) throw UsageError("cannot create the run folder " + run_dir.string() + ": " + ec.message());
@@ -400,7 +406,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
       }
       save_last();
     }
-    if (request.progress) {
+    if (request.run.progress) {
       char status[96];
       if (state.last_score) {
         std::snprintf(status, sizeof status, "loss %.4f · val dice %.3f (person %.3f)", last_loss, state.last_score->mean_dice,
@@ -408,7 +414,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
       } else {
         std::snprintf(status, sizeof status, "loss %.4f", last_loss);
       }
-      request.progress({state.step, total_steps, status});
+      request.run.progress({state.step, total_steps, status});
     }
   }
   log_out.close();
@@ -444,7 +450,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
                               {"mean_dice", state.last_score ? json(state.last_score->mean_dice) : json(nullptr)},
                               {"person_dice", state.last_score ? json(state.last_score->person_dice) : json(nullptr)}}},
                     {"curves", curves ? json((run_dir / kCurvesFile).string()) : json(nullptr)},
-                    {"device", request.device},
+                    {"device", request.run.device},
                     {"threads", threads},
                     {"seconds", seconds},
                     {"config", config},

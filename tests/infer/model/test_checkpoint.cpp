@@ -179,6 +179,22 @@ TEST_F(CheckpointTest, NativeCheckpointRoundTripsTensorsAndMeta) {
   EXPECT_EQ(summary.frames, 5);
 }
 
+// The ConvLSTM's time padding is architecture: recorded in the metadata and restored.
+TEST_F(CheckpointTest, ConvLstmTimePaddingRoundTrips) {
+  Tmva4dNet net(Tmva4dOptions{"tmva4d-convlstm", 0.0625, 2, 0});
+  randomise(net);
+  save_checkpoint(dir_ / "convlstm.ckpt", net, nlohmann::json::object());
+  const LoadedCheckpoint loaded = load_checkpoint(dir_ / "convlstm.ckpt");
+  EXPECT_EQ(loaded.meta.at("convlstm_time_padding"), 0);
+  Tmva4dNet copy = loaded.net;
+  EXPECT_EQ(copy->convlstm_time_padding(), 0);
+  expect_same_state(net, copy);
+  // Other variants record nothing of it.
+  Tmva4dNet cnn = random_net("tmva4d-cnn-1", 0.0625);
+  save_checkpoint(dir_ / "cnn.ckpt", cnn, nlohmann::json::object());
+  EXPECT_FALSE(load_checkpoint(dir_ / "cnn.ckpt").meta.contains("convlstm_time_padding"));
+}
+
 TEST_F(CheckpointTest, StateDictRoundTripsAndKeepsTypes) {
   Tmva4dNet net = random_net("tmva4d-cnn-3", 0.125);
   write_state_dict(dir_ / "sd.pt", net);

@@ -73,8 +73,9 @@ class InferenceNetTest : public ::testing::Test {
   }
 
   // Builds `variant` at `width`, randomised; checks fast == reference on random inputs.
-  void expect_same_function(const std::string& variant, double width, std::int64_t batch) {
-    Tmva4dNet net(Tmva4dOptions{variant, width});
+  void expect_same_function(const std::string& variant, double width, std::int64_t batch,
+                            std::int64_t convlstm_time_padding = 1) {
+    Tmva4dNet net(Tmva4dOptions{variant, width, 2, convlstm_time_padding});
     randomise(*net);
     const Tmva4dInference fast(*net);
     const std::vector<torch::Tensor> inputs = random_inputs(net->variant().frames, batch);
@@ -105,6 +106,11 @@ TEST_F(InferenceNetTest, RecurrentVariantsComputeTheNetworksFunction) {
                               "tmva4d-intconvlstm-heavy"}) {
     expect_same_function(variant, 0.0625, 1);
   }
+}
+
+// TMVA4D-ConvLSTM with time padding 0: its 3D blocks shorten T = 5 to 1 before the ConvLSTMs.
+TEST_F(InferenceNetTest, ConvLstmWithoutTimePaddingComputesTheNetworksFunction) {
+  expect_same_function("tmva4d-convlstm", 0.0625, 1, /*convlstm_time_padding=*/0);
 }
 
 TEST_F(InferenceNetTest, FullWidthCnn5ComputesTheNetworksFunction) { expect_same_function("tmva4d-cnn-5", 1.0, 1); }

@@ -252,6 +252,34 @@ TEST_F(Tmva4dTest, ForwardAtWidthOneEighthGivesFiniteEaLogitsIntConvLstmLight) {
   expect_forward("tmva4d-intconvlstm-light", 1, false);
 }
 
+// The spec's "make it an option": TMVA4D-ConvLSTM's 3D blocks with time padding 0 have the same
+// parameters, hand the ConvLSTMs one frame instead of five, and so compute another function.
+TEST_F(Tmva4dTest, ConvLstmTimePaddingIsAnOptionWithTheSameParameters) {
+  Tmva4dNet padded(Tmva4dOptions{"tmva4d-convlstm", 0.0625, 2, 1});
+  Tmva4dNet unpadded(Tmva4dOptions{"tmva4d-convlstm", 0.0625, 2, 0});
+  EXPECT_EQ(padded->convlstm_time_padding(), 1);
+  EXPECT_EQ(unpadded->convlstm_time_padding(), 0);
+  EXPECT_EQ(count_trainable_parameters(*padded), count_trainable_parameters(*unpadded));
+  EXPECT_EQ(state_keys(*padded), state_keys(*unpadded));
+  {
+    torch::NoGradGuard no_grad;
+    auto source = padded->named_parameters();
+    for (auto& p : unpadded->named_parameters()) p.value().copy_(source[p.key()]);
+  }
+  padded->eval();
+  unpadded->eval();
+  const std::vector<torch::Tensor> x = random_inputs(5, 1);
+  torch::NoGradGuard no_grad;
+  const torch::Tensor a = padded->forward(x[0], x[1], x[2], x[3], x[4]);
+  const torch::Tensor b = unpadded->forward(x[0], x[1], x[2], x[3], x[4]);
+  ASSERT_EQ(b.sizes(), (std::vector<std::int64_t>{1, 2, 128, 128}));
+  EXPECT_TRUE(torch::isfinite(b).all().item<bool>());
+  EXPECT_GT((a - b).abs().max().item<double>(), 1e-4);
+
+  EXPECT_THROW(Tmva4dNet(Tmva4dOptions{"tmva4d-convlstm", 0.0625, 2, 2}), UsageError);
+  EXPECT_THROW(Tmva4dNet(Tmva4dOptions{"tmva4d-cnn-5", 0.0625, 2, 0}), UsageError);
+}
+
 TEST_F(Tmva4dTest, ForwardRejectsWrongShapesNamingTheView) {
   Tmva4dNet net(Tmva4dOptions{"tmva4d-cnn-3", 0.125});
   auto in = random_inputs(3, 1);
