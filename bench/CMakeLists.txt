@@ -26,6 +26,8 @@ target_compile_definitions(radar4d_heatmap_bench PRIVATE
 #   build-bench/bench/radar4d_tmva4d_bench [--rounds N] [--threads N] [--width W]... (--help for more)
 add_executable(radar4d_tmva4d_bench tmva4d_bench.cpp)
 target_link_libraries(radar4d_tmva4d_bench PRIVATE radar4d_model)
+target_precompile_headers(radar4d_tmva4d_bench REUSE_FROM radar4d_model)  # as the torch tests
+target_compile_options(radar4d_tmva4d_bench PRIVATE -fPIC)
 target_include_directories(radar4d_tmva4d_bench PRIVATE ${RADAR4D_ROOT})
 target_compile_definitions(radar4d_tmva4d_bench PRIVATE
   RADAR4D_SOURCE_DIR="${RADAR4D_ROOT}" RADAR4D_PYTHON="/usr/bin/python3")

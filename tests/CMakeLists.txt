@@ -12,6 +12,11 @@ function(radar4d_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${RADAR4D_ROOT})
+  if("radar4d_model" IN_LIST ARG_LIBS)
+    # LibTorch's header precompiled for radar4d_model; GCC takes it only with the same -fPIC.
+    target_precompile_headers(${name} REUSE_FROM radar4d_model)
+    target_compile_options(${name} PRIVATE -fPIC)
+  endif()
   target_compile_definitions(${name} PRIVATE
     RADAR4D_TEST_DATA_DIR="${RADAR4D_TEST_DATA}"
     RADAR4D_BINARY="$<TARGET_FILE:radar4d>"
