@@ -26,7 +26,11 @@ else()
     generate_command.cpp
     recorded_projection.cpp
     project_command.cpp
+    data_paths.cpp
+    run_command.cpp
   )
+  # The source tree is the last place the built-in scene and the shipped model are looked for.
+  set_source_files_properties(data_paths.cpp PROPERTIES COMPILE_DEFINITIONS RADAR4D_SOURCE_ROOT="${RADAR4D_ROOT}")
   target_link_libraries(radar4d PRIVATE radar4d_sim radar4d_infer radar4d_render radar4d_golden radar4d_networks_api CLI11::CLI11 radar4d_logging nlohmann_json::nlohmann_json TBB::tbb)
 endif()
 # The binary sits at the top of the build tree, where the README and the tests call it.

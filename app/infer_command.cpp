@@ -4,8 +4,6 @@
 // (app/recorded_projection.hpp) with the checkpoint's point statistics and realization, so new
 // data is binned exactly as the training set was, into DIR/.radar4d-projected, removed afterwards.
 // The infer-only build (RADAR4D_INFER_ONLY) has no PCD or image readers: Dataset4d input only.
-#include <spdlog/spdlog.h>
-
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -41,64 +39,13 @@ bool is_dataset4d(const fs::path& folder) {
          fs::is_regular_file(folder / infer::kDataset4dFolder / "data_seq_ref.json", ec);
 }
 
-// The projected copy of a recorded input, removed however the command ends.
-class ProjectedInput {
- public:
-  explicit ProjectedInput(fs::path folder) : folder_(std::move(folder)) {
-    std::error_code ec;
-    fs::remove_all(folder_, ec);  // left by a killed run
-  }
-  ~ProjectedInput() {
-    std::error_code ec;
-    fs::remove_all(folder_, ec);
-  }
-  ProjectedInput(const ProjectedInput&) = delete;
-  ProjectedInput& operator=(const ProjectedInput&) = delete;
-  const fs::path& folder() const { return folder_; }
-
- private:
-  fs::path folder_;
-};
-
-#ifndef RADAR4D_INFER_ONLY
-// The recorded input projected as the checkpoint's training set was.
-void project_for_checkpoint(const InferOptions& options, const fs::path& folder) {
-  const nlohmann::json meta = infer::network_module().describe_checkpoint(options.checkpoint).meta;
-  RecordedProjectionRequest projection;
-  projection.pcd_dir = options.input;
-  projection.out = folder;
-  projection.command = "radar4d infer";
-  if (!options.calib.empty()) projection.calibration = options.calib;
-  if (options.layout != "auto") {
-    projection.layout = infer::pcd_layout_from_string(options.layout);
-    if (!projection.layout) throw UsageError("--layout: expected auto, radar4d, sensrad or projected, got '" + options.layout + "'");
-  }
-  if (meta.contains("pcd_stats")) {
-    projection.stats = infer::point_statistics_from_json(meta.at("pcd_stats"), options.checkpoint);
-    projection.stats_source = "checkpoint " + options.checkpoint;
-  } else {
-    spdlog::warn("{} records no point statistics: measuring them from {}", options.checkpoint, options.input);
-  }
-  if (meta.contains("realization") && meta.at("realization").is_string()) {
-    const std::string name = meta.at("realization").get<std::string>();
-    const auto realization = infer::realization_from_string(name);
-    if (!realization) throw InputError(options.checkpoint, 0, "unknown realization '" + name + "' in the metadata");
-    projection.realization = *realization;
-  } else {
-    spdlog::warn("{} records no realization: projecting with {}", options.checkpoint,
-                 infer::to_string(projection.realization));
-  }
-  projection.ratios = {1.0, 0.0, 0.0};
-  project_recorded_sequences(projection);
-}
-
-#endif
-
 int run_infer(InferOptions& options) {
   infer::InferRequest& request = options.request;
   request.checkpoint = options.checkpoint;
   request.out = options.out;
-  std::optional<ProjectedInput> projected;
+#ifndef RADAR4D_INFER_ONLY
+  std::optional<ScratchFolder> projected;
+#endif
   if (is_dataset4d(options.input)) {
     if (!options.calib.empty() || options.layout != "auto") {
       throw UsageError("--calib and --layout apply to recorded PCD input, not to the Dataset4d " + options.input);
@@ -116,7 +63,14 @@ int run_infer(InferOptions& options) {
                      "full build's radar4d project, or with radar4d infer there)");
 #else
     projected.emplace(request.out / ".radar4d-projected");
-    project_for_checkpoint(options, projected->folder());
+    CheckpointProjectionRequest projection{options.input, options.checkpoint, projected->folder(), std::nullopt,
+                                           std::nullopt, "radar4d infer"};
+    if (!options.calib.empty()) projection.calibration = options.calib;
+    if (options.layout != "auto") {
+      projection.layout = infer::pcd_layout_from_string(options.layout);
+      if (!projection.layout) throw UsageError("--layout: expected auto, radar4d, sensrad or projected, got '" + options.layout + "'");
+    }
+    project_for_checkpoint(projection);
     request.dataset = projected->folder();
 #endif
   }

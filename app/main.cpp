@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   std::map<CLI::App*, radar4d::app::Command> commands;
   auto add = [&](radar4d::app::Command command) { commands[app.get_subcommands({}).back()] = std::move(command); };
 #ifndef RADAR4D_INFER_ONLY
+  add(radar4d::app::add_run_command(app));
   add(radar4d::app::add_simulate_command(app));
   add(radar4d::app::add_generate_command(app));
   add(radar4d::app::add_project_command(app));

@@ -1,5 +1,7 @@
 #include "app/recorded_projection.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <memory>
 #include <string>
 #include <system_error>
@@ -10,6 +12,7 @@
 #include "infer/dataset/recorded_sequences.hpp"
 #include "infer/io/calibration_file.hpp"
 #include "infer/io/png_codec.hpp"
+#include "infer/model/network_module.hpp"
 
 namespace radar4d::app {
 namespace {
@@ -141,6 +144,47 @@ infer::DatasetSummary project_recorded_sequences(const RecordedProjectionRequest
                                                {"stats", request.stats ? request.stats_source : "measured (two passes)"},
                                                {"split_seed", request.split_seed}};
   return infer::finalize_dataset(paths, finalize);
+}
+
+}  // namespace radar4d::app
+
+namespace radar4d::app {
+
+infer::DatasetSummary project_for_checkpoint(const CheckpointProjectionRequest& request) {
+  const std::string checkpoint = request.checkpoint.string();
+  const nlohmann::json meta = infer::network_module().describe_checkpoint(request.checkpoint).meta;
+  RecordedProjectionRequest projection;
+  projection.pcd_dir = request.input;
+  projection.out = request.out;
+  projection.command = request.command;
+  projection.calibration = request.calibration;
+  projection.layout = request.layout;
+  if (meta.contains("pcd_stats")) {
+    projection.stats = infer::point_statistics_from_json(meta.at("pcd_stats"), checkpoint);
+    projection.stats_source = "checkpoint " + checkpoint;
+  } else {
+    spdlog::warn("{} records no point statistics: measuring them from {}", checkpoint, request.input.string());
+  }
+  if (meta.contains("realization") && meta.at("realization").is_string()) {
+    const std::string name = meta.at("realization").get<std::string>();
+    const auto realization = infer::realization_from_string(name);
+    if (!realization) throw InputError(checkpoint, 0, "unknown realization '" + name + "' in the metadata");
+    projection.realization = *realization;
+  } else {
+    spdlog::warn("{} records no realization: projecting with {}", checkpoint, infer::to_string(projection.realization));
+  }
+  projection.ratios = {1.0, 0.0, 0.0};
+  return project_recorded_sequences(projection);
+}
+
+ScratchFolder::ScratchFolder(std::filesystem::path folder) : folder_(std::move(folder)) {
+  std::error_code ec;
+  std::filesystem::remove_all(folder_, ec);
+}
+
+ScratchFolder::~ScratchFolder() {
+  std::error_code ec;
+  std::filesystem::remove_all(folder_, ec);
 }
 
 }  // namespace radar4d::app

@@ -34,4 +34,32 @@ struct RecordedProjectionRequest {
 // InputError naming the file for bad input, UsageError for an occupied output folder.
 infer::DatasetSummary project_recorded_sequences(const RecordedProjectionRequest& request);
 
+// Recorded input (PCD sequences or `radar4d simulate` output) projected into `out` as the
+// training set of `checkpoint` was: with its point statistics and realization (measured from the
+// input, and said, when the checkpoint records none), one Train split. What `radar4d infer`
+// and `radar4d run` do before inference.
+struct CheckpointProjectionRequest {
+  std::filesystem::path input;
+  std::filesystem::path checkpoint;
+  std::filesystem::path out;
+  std::optional<std::filesystem::path> calibration;
+  std::optional<infer::PcdLayout> layout;
+  std::string command;  // recorded in dataset_stats.json's "made_by"
+};
+infer::DatasetSummary project_for_checkpoint(const CheckpointProjectionRequest& request);
+
+// A scratch folder inside an output folder (a projected copy, predictions before they are moved
+// into place), removed on construction (what a killed run left) and however the command ends.
+class ScratchFolder {
+ public:
+  explicit ScratchFolder(std::filesystem::path folder);
+  ~ScratchFolder();
+  ScratchFolder(const ScratchFolder&) = delete;
+  ScratchFolder& operator=(const ScratchFolder&) = delete;
+  const std::filesystem::path& folder() const { return folder_; }
+
+ private:
+  std::filesystem::path folder_;
+};
+
 }  // namespace radar4d::app

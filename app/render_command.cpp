@@ -10,14 +10,12 @@
 #include <filesystem>
 #include <memory>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <string>
 #include <system_error>
 #include <vector>
 
 #include "app/commands.hpp"
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "render/frame_folder.hpp"
 #include "render/layouts.hpp"
@@ -92,17 +90,6 @@ fs::path check_output_name(const std::string& out) {
   return target;
 }
 
-// Makes the output's folder once the inputs are known to be good; InputError (exit 2) when it
-// cannot be made.
-void make_output_folder(const fs::path& target) {
-  const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (ec || !fs::is_directory(folder)) {
-    throw InputError(folder.string(), 0, "cannot create the output folder" + (ec ? ": " + ec.message() : std::string()));
-  }
-}
-
 int run_render(const RenderOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const fs::path out = check_output_name(options.out);
@@ -163,14 +150,7 @@ int run_render(const RenderOptions& options) {
   }
   const auto render_done = std::chrono::steady_clock::now();
 
-  make_output_folder(out);
-  std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", strip, png, {cv::IMWRITE_PNG_COMPRESSION, 6})) throw std::runtime_error("cannot encode the PNG");
-  try {
-    write_file_atomically(out, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-  } catch (const std::runtime_error&) {
-    throw InputError(out.string(), 0, "cannot write the output file (is its folder writable?)");
-  }
+  render::write_strip_png(out, strip);
   using ms = std::chrono::duration<double, std::milli>;
   spdlog::info("wrote {} ({}x{}, {} {}, {} frame(s)): read {:.0f} ms, render {:.0f} ms", out.string(), strip.cols,
                strip.rows, options.layout, options.layout == "grid" ? "grid" : "strip", data.size(),

@@ -1,13 +1,19 @@
 #include "render/layouts.hpp"
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <map>
 #include <stdexcept>
+#include <string_view>
+#include <system_error>
+#include <vector>
 
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "render/text.hpp"
 
 namespace radar4d::render {
@@ -186,6 +192,22 @@ cv::Mat3b grid_strip(PanelRenderer& renderer, const std::vector<FrameData>& fram
     }
   }
   return strip;
+}
+
+void write_strip_png(const std::filesystem::path& file, const cv::Mat3b& strip) {
+  std::vector<std::uint8_t> png;
+  if (!cv::imencode(".png", strip, png, {cv::IMWRITE_PNG_COMPRESSION, 6})) throw std::runtime_error("cannot encode the PNG");
+  const std::filesystem::path folder = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec || !std::filesystem::is_directory(folder)) {
+    throw InputError(folder.string(), 0, "cannot create the output folder" + (ec ? ": " + ec.message() : std::string()));
+  }
+  try {
+    write_file_atomically(file, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  } catch (const std::runtime_error&) {
+    throw InputError(file.string(), 0, "cannot write the output file (is its folder writable?)");
+  }
 }
 
 }  // namespace radar4d::render

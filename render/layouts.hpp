@@ -11,6 +11,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,5 +43,9 @@ cv::Mat3b grid_strip(PanelRenderer& renderer, const std::vector<FrameData>& fram
 // in words ("Mine - Ego-motion - Clear"; ASCII hyphens, since Hershey fonts have no em dash);
 // the scene's name when it has none of those tags.
 std::string scenario_caption(const FrameData& frame);
+
+// The strip as a PNG (zlib level 6), written to a temporary name and renamed into place (its
+// folder is made); InputError naming the file when it cannot be written.
+void write_strip_png(const std::filesystem::path& file, const cv::Mat3b& strip);
 
 }  // namespace radar4d::render

@@ -67,4 +67,12 @@ ClassMetrics ConfusionMatrix::metrics(int label) const {
   return m;
 }
 
+nlohmann::json to_json(const ClassMetrics& m) {
+  return {{"dice", m.dice}, {"iou", m.iou}, {"precision", m.precision}, {"recall", m.recall}};
+}
+
+nlohmann::json metrics_json(const ConfusionMatrix& matrix, std::size_t frames) {
+  return {{"person", to_json(matrix.metrics(1))}, {"background", to_json(matrix.metrics(0))}, {"frames", frames}};
+}
+
 }  // namespace radar4d::infer

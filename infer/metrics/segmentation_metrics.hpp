@@ -5,6 +5,8 @@
 // Plain C++: evaluation of saved predictions needs no network.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -42,5 +44,10 @@ class ConfusionMatrix {
   int classes_;
   std::vector<std::uint64_t> counts_;  // row-major, truth × prediction
 };
+
+// {"dice", "iou", "precision", "recall"}
+nlohmann::json to_json(const ClassMetrics& metrics);
+// {"person": {...}, "background": {...}, "frames": frames}: metrics.json's entry (spec README).
+nlohmann::json metrics_json(const ConfusionMatrix& matrix, std::size_t frames);
 
 }  // namespace radar4d::infer

@@ -24,14 +24,6 @@ using nlohmann::json;
 
 constexpr const char* kUntagged = "(none)";
 
-json to_json(const ClassMetrics& m) {
-  return {{"dice", m.dice}, {"iou", m.iou}, {"precision", m.precision}, {"recall", m.recall}};
-}
-
-json metrics_json(const ConfusionMatrix& matrix, std::size_t frames) {
-  return {{"person", to_json(matrix.metrics(1))}, {"background", to_json(matrix.metrics(0))}, {"frames", frames}};
-}
-
 // UsageError unless every tag is known to at least one sequence of the dataset.
 void check_tags(const Dataset4dIndex& dataset, const std::vector<std::string>& tags) {
   std::set<std::string> known;

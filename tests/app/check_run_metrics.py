@@ -1,0 +1,51 @@
+#!/usr/bin/python3
+"""Scores a `radar4d run` folder independently of radar4d's metrics code, with NumPy.
+
+Usage: check_run_metrics.py RUN_DIR DATASET4D_DIR SEQUENCE
+
+The predictions are RUN_DIR/frames/<frame>/mask_pred.png (person 255); the ground truth is the
+EA annotation of the same frame in a Dataset4d made by `radar4d generate` of the same scene and
+seed (DATASET4D_DIR/SEQUENCE/annotations/dense/<frame>/elevation_azimuth.npy, one-hot 2x128x128,
+channel 1 person). One confusion matrix over all predicted frames, then the paper's person
+metrics (tmva4d.md): precision = TP / (TP + FP), recall = TP / (TP + FN), IoU = TP / (TP + FP +
+FN), Dice = 2PR / (P + R + 1e-8), 0 for 0 / 0. Prints them as JSON with the frame count.
+"""
+import json
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "infer"))
+from read_png16 import read_gray  # noqa: E402  (the tests' independent PNG decoder)
+
+
+def ratio(a, b):
+    return float(a) / float(b) if b else 0.0
+
+
+def main():
+    run_dir, dataset, sequence = sys.argv[1:4]
+    tp = fp = fn = 0
+    frames = 0
+    for name in sorted(os.listdir(os.path.join(run_dir, "frames"))):
+        mask_file = os.path.join(run_dir, "frames", name, "mask_pred.png")
+        if not os.path.exists(mask_file):
+            continue
+        _, rows = read_gray(mask_file, depth=8)
+        predicted = np.array(rows, dtype=np.uint8) > 0
+        truth = np.load(os.path.join(dataset, sequence, "annotations", "dense", name, "elevation_azimuth.npy"))[1] > 0.5
+        if predicted.shape != truth.shape:
+            sys.exit("check_run_metrics.py: %s is %s, the annotation %s" % (mask_file, predicted.shape, truth.shape))
+        tp += int(np.sum(predicted & truth))
+        fp += int(np.sum(predicted & ~truth))
+        fn += int(np.sum(~predicted & truth))
+        frames += 1
+    precision, recall = ratio(tp, tp + fp), ratio(tp, tp + fn)
+    dice = 2 * precision * recall / (precision + recall + 1e-8)
+    print(json.dumps({"frames": frames, "person": {"precision": precision, "recall": recall,
+                                                   "iou": ratio(tp, tp + fp + fn), "dice": dice}}))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,150 @@
+// `radar4d run` end to end with a small checkpoint trained here: the output layout, predictions
+// only for frames with T − 1 predecessors, metrics.json against an independent NumPy scoring of
+// the written masks, the masks equal to `radar4d infer` on the same frames, a rerun that replaces
+// the frames, and bad input.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/cli_support.hpp"
+
+namespace radar4d::testing {
+namespace {
+
+using ::testing::HasSubstr;
+
+const fs::path kScene = fs::path(RADAR4D_SOURCE_DIR) / "scenes" / "tent_dust_stand_clear.yaml";
+const fs::path kRunMetricsChecker = fs::path(RADAR4D_SOURCE_DIR) / "tests/app/check_run_metrics.py";
+
+nlohmann::json read_json(const fs::path& file) { return nlohmann::json::parse(read_text(file)); }
+
+// A five-frame Dataset4d of kScene and a TMVA4D-CNN-3 (T = 3) trained on it for a few steps:
+// with the weighted cross-entropy it marks some pixels person, right and wrong (seed 3: person
+// Dice 0.13), so the scoring below compares something.
+class RunCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = new TempDir();
+    setup_ = new CommandResult(run_radar4d("generate " + quote(kScene) + " --frames 5 --split-ratios 1,0,0 --threads 2 --out " +
+                                               quote(dataset()),
+                                           300));
+    if (setup_->exit_code != 0) return;
+    *setup_ = run_radar4d("train " + quote(dataset()) +
+                              " --model tmva4d-cnn-3 --width 0.0625 --batch 3 --lr 1e-2 --loss wce --max-steps 3 --seed 3 --threads 2 "
+                              "--out " + quote(tmp_->path() / "train"),
+                          300);
+  }
+  static void TearDownTestSuite() {
+    delete setup_;
+    delete tmp_;
+  }
+  void SetUp() override { ASSERT_EQ(setup_->exit_code, 0) << setup_->err; }
+  static fs::path dataset() { return tmp_->path() / "dataset"; }
+  static fs::path checkpoint() { return tmp_->path() / "train" / "last.ckpt"; }
+  static std::string run_args(const fs::path& out, int frames) {
+    return "run " + quote(kScene) + " --frames " + std::to_string(frames) + " --checkpoint " + quote(checkpoint()) +
+           " --threads 2 --out " + quote(out);
+  }
+
+  static TempDir* tmp_;
+  static CommandResult* setup_;
+};
+TempDir* RunCommand::tmp_ = nullptr;
+CommandResult* RunCommand::setup_ = nullptr;
+
+TEST_F(RunCommand, WritesFramesPredictionsMetricsAndStripAndScoresAsNumPyDoes) {
+  TempDir tmp;
+  const fs::path out = tmp / "run";
+  const CommandResult run = run_radar4d(run_args(out, 5), 300);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("person dice "));
+  for (const char* file : {"scene.yaml", "strip.png", "metrics.json"}) EXPECT_TRUE(fs::is_regular_file(out / file)) << file;
+  EXPECT_EQ(read_bytes(out / "strip.png").substr(1, 3), "PNG");
+  EXPECT_FALSE(fs::exists(out / ".radar4d-projected"));
+  EXPECT_FALSE(fs::exists(out / ".radar4d-predictions"));
+
+  // T = 3: frames 0 and 1 have no prediction, frames 2-4 do.
+  for (int frame = 0; frame < 5; ++frame) {
+    const fs::path folder = out / "frames" / ("00000" + std::to_string(frame));
+    EXPECT_TRUE(fs::is_regular_file(folder / "radar.pcd")) << folder;
+    EXPECT_EQ(fs::exists(folder / "mask_pred.png"), frame >= 2) << folder;
+    EXPECT_EQ(fs::exists(folder / "probs.npy"), frame >= 2) << folder;
+    if (frame >= 2) {
+      EXPECT_EQ(fs::file_size(folder / "probs.npy"), 128u + 2u * 128u * 128u * 4u) << folder;
+    }
+  }
+
+  const nlohmann::json metrics = read_json(out / "metrics.json");
+  EXPECT_EQ(metrics.at("frames"), 3);
+  EXPECT_EQ(metrics.at("first_predicted_frame"), 2);
+  EXPECT_EQ(metrics.at("variant"), "tmva4d-cnn-3");
+  for (const char* key : {"dice", "iou", "precision", "recall"}) {
+    const double value = metrics.at("person").at(key).get<double>();
+    EXPECT_GE(value, 0.0) << key;
+    EXPECT_LE(value, 1.0) << key;
+  }
+  // The generated dataset of the same scene, frames and seed has the same ground truth.
+  const CommandResult numpy = run_command(quote(RADAR4D_PYTHON) + " " + quote(kRunMetricsChecker) + " " + quote(out) +
+                                          " " + quote(dataset() / "Dataset4d") + " tent_dust_stand_clear");
+  ASSERT_EQ(numpy.exit_code, 0) << numpy.err;
+  const nlohmann::json expected = nlohmann::json::parse(numpy.out);
+  std::printf("[ run ] person metrics %s, NumPy's %s\n", metrics.at("person").dump().c_str(),
+              expected.at("person").dump().c_str());
+  EXPECT_EQ(expected.at("frames"), 3);
+  EXPECT_GT(expected.at("person").at("precision").get<double>(), 0.0) << "the model predicts no person pixel right";
+  EXPECT_GT(expected.at("person").at("recall").get<double>(), 0.0);
+  EXPECT_LT(expected.at("person").at("precision").get<double>(), 1.0) << "nor any wrong";
+  for (const char* key : {"dice", "iou", "precision", "recall"}) {
+    EXPECT_NEAR(metrics.at("person").at(key).get<double>(), expected.at("person").at(key).get<double>(), 1e-12) << key;
+  }
+
+  // `radar4d infer` on the run's frames predicts the same masks.
+  const fs::path inferred = tmp / "inferred";
+  const CommandResult infer = run_radar4d("infer " + quote(out) + " --checkpoint " + quote(checkpoint()) +
+                                          " --threads 2 --out " + quote(inferred), 300);
+  ASSERT_EQ(infer.exit_code, 0) << infer.err;
+  for (int frame = 2; frame < 5; ++frame) {
+    const std::string name = "00000" + std::to_string(frame);
+    EXPECT_EQ(read_bytes(inferred / "run" / (name + ".mask.png")), read_bytes(out / "frames" / name / "mask_pred.png"))
+        << name;
+  }
+}
+
+TEST_F(RunCommand, ARerunReplacesTheFramesOfTheEarlierRun) {
+  TempDir tmp;
+  const fs::path out = tmp / "run";
+  ASSERT_EQ(run_radar4d(run_args(out, 5), 300).exit_code, 0);
+  const CommandResult again = run_radar4d(run_args(out, 4), 300);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_FALSE(fs::exists(out / "frames" / "000004"));
+  EXPECT_EQ(read_json(out / "metrics.json").at("frames"), 2);
+}
+
+TEST_F(RunCommand, BadInputIsExitCode2AndWritesNothing) {
+  TempDir tmp;
+  auto expect_bad = [](const CommandResult& r, const std::string& named) {
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("radar4d: error: "));
+    EXPECT_THAT(r.err, HasSubstr(named));
+  };
+  // Fewer frames than the network takes.
+  expect_bad(run_radar4d(run_args(tmp / "short", 2)), "--frames 2");
+  EXPECT_FALSE(fs::exists(tmp / "short"));
+  // A folder that holds something else.
+  fs::create_directories(tmp / "occupied");
+  write_text(tmp / "occupied" / "notes.txt", "mine\n");
+  expect_bad(run_radar4d(run_args(tmp / "occupied", 5)), "not empty");
+  EXPECT_EQ(list_tree(tmp / "occupied").size(), 1u);
+  // A missing checkpoint and a missing scene.
+  expect_bad(run_radar4d("run " + quote(kScene) + " --checkpoint " + quote(tmp / "none.ckpt") + " --out " + quote(tmp / "a")),
+             "none.ckpt");
+  expect_bad(run_radar4d("run " + quote(tmp / "none.yaml") + " --checkpoint " + quote(checkpoint()) + " --out " +
+                         quote(tmp / "b")),
+             "none.yaml");
+  EXPECT_FALSE(fs::exists(tmp / "a"));
+  EXPECT_FALSE(fs::exists(tmp / "b"));
+}
+
+}  // namespace
+}  // namespace radar4d::testing
