@@ -27,6 +27,7 @@ else()
     recorded_projection.cpp
     project_command.cpp
     data_paths.cpp
+    scenario_run.cpp
     run_command.cpp
   )
   # The source tree is the last place the built-in scene and the shipped model are looked for.

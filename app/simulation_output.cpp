@@ -39,7 +39,9 @@ int write_simulation(const SimulationRequest& request) {
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
 
   // Everything the run needs is read and checked before anything is written.
-  const sim::Scene scene = sim::load_scene(request.scene);
+  const sim::Scene scene = request.scene_text.empty()
+                               ? sim::load_scene(request.scene)
+                               : sim::load_scene_from_text(request.scene_text, request.scene, request.scene_base_dir);
   const int frames = request.frames.value_or(scene.frames);
   sim::SimulatorOptions sim_options;
   sim_options.caster.threads = threads;

@@ -12,7 +12,9 @@
 namespace radar4d::app {
 
 struct SimulationRequest {
-  std::string scene;                   // the scene file
+  std::string scene;                   // the scene file (named in messages when scene_text is given)
+  std::string scene_text;              // when not empty, the scene itself (a sweep point), read as
+  std::filesystem::path scene_base_dir;  // if it were a file in this folder
   std::filesystem::path out;           // the output folder (created)
   std::optional<int> frames;           // default: the scene's
   std::optional<std::uint64_t> seed;   // default: the scene's

@@ -1,0 +1,172 @@
+#include "app/scenario_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "app/recorded_projection.hpp"
+#include "app/run_options.hpp"
+#include "app/simulation_output.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/frame_naming.hpp"
+#include "infer/dataset/dataset4d.hpp"
+#include "infer/io/png_codec.hpp"
+#include "render/frame_folder.hpp"
+#include "render/layouts.hpp"
+
+namespace radar4d::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kGridColumns = 6;
+constexpr int kGridPanelWidthPx = 320;
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// DIR may be new, empty, or an earlier simulate/run output (it has scene.yaml), whose frames and
+// results are replaced; anything else is refused rather than mixed into.
+void prepare_output_folder(const fs::path& out) {
+  std::error_code ec;
+  if (!fs::exists(out, ec)) return;
+  if (!fs::is_directory(out, ec)) throw UsageError("--out " + out.string() + " exists and is not a folder");
+  const bool empty = fs::is_empty(out, ec);
+  if (empty) return;
+  if (!fs::is_regular_file(out / "scene.yaml", ec)) {
+    throw UsageError("--out " + out.string() + " is not empty and not the output of an earlier radar4d run or simulate");
+  }
+  for (const char* stale : {"frames", "strip.png", "metrics.json"}) fs::remove_all(out / stale, ec);
+}
+
+// The one sequence folder inference wrote (the projected input holds one sequence).
+fs::path prediction_folder(const fs::path& predictions) {
+  std::vector<fs::path> folders;
+  for (const auto& entry : fs::directory_iterator(predictions)) {
+    if (entry.is_directory()) folders.push_back(entry.path());
+  }
+  if (folders.size() != 1) throw std::runtime_error("inference wrote " + std::to_string(folders.size()) + " sequences, expected 1");
+  return folders.front();
+}
+
+// Up to `columns` frames spread evenly over `frames` (first and last included).
+std::vector<int> spread(const std::vector<int>& frames, int columns) {
+  if (static_cast<int>(frames.size()) <= columns) return frames;
+  std::vector<int> picked;
+  for (int i = 0; i < columns; ++i) {
+    const std::size_t at = static_cast<std::size_t>(i) * (frames.size() - 1) / static_cast<std::size_t>(columns - 1);
+    picked.push_back(frames[at]);
+  }
+  return picked;
+}
+
+}  // namespace
+
+infer::CheckpointSummary check_scenario_checkpoint(const fs::path& checkpoint, std::optional<int> frames) {
+  infer::CheckpointSummary model = infer::network_module().describe_checkpoint(checkpoint);
+  if (frames && *frames < model.frames) {
+    throw UsageError("--frames " + std::to_string(*frames) + ": " + model.variant + " predicts from " +
+                     std::to_string(model.frames) + " frames, so a run needs at least that many");
+  }
+  return model;
+}
+
+ScenarioResult run_scenario(const ScenarioRequest& request) {
+  ScenarioResult result;
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path& out = request.out;
+  const fs::path& checkpoint = request.checkpoint;
+  result.model = check_scenario_checkpoint(checkpoint, request.frames);
+  prepare_output_folder(out);
+
+  SimulationRequest simulation;
+  simulation.scene = request.scene.string();
+  simulation.scene_text = request.scene_text;
+  simulation.scene_base_dir = request.scene_base_dir;
+  simulation.out = out;
+  simulation.frames = request.frames;
+  simulation.seed = request.seed;
+  simulation.threads = request.run.threads;
+  write_simulation(simulation);
+  result.simulate_s = seconds_since(start);
+
+  auto stage = std::chrono::steady_clock::now();
+  const ScratchFolder projected(out / ".radar4d-projected");
+  project_for_checkpoint({out, checkpoint, projected.folder(), std::nullopt, std::nullopt, "radar4d run"});
+  const infer::Dataset4dIndex dataset = infer::open_dataset4d(projected.folder());
+  result.project_s = seconds_since(stage);
+
+  stage = std::chrono::steady_clock::now();
+  const ScratchFolder predictions(out / ".radar4d-predictions");
+  infer::InferRequest infer_request;
+  infer_request.dataset = projected.folder();
+  infer_request.checkpoint = checkpoint;
+  infer_request.out = predictions.folder();
+  infer_request.run = request.run;
+  RunReporter reporter(infer_request.run, "infer", "frames");
+  const infer::InferResult inferred = infer::network_module().infer(infer_request);
+  reporter.finish();
+  result.infer_s = seconds_since(stage);
+  result.network_ms_per_frame = inferred.milliseconds_per_frame;
+
+  // Predictions into the frame folders, scored against the projected ground truth.
+  const fs::path sequence_predictions = prediction_folder(predictions.folder());
+  const std::string sequence = sequence_predictions.filename().string();
+  if (!dataset.frames.count(sequence)) throw std::runtime_error("inference wrote sequence " + sequence + ", not in the projection");
+  infer::ConfusionMatrix matrix(2);
+  std::vector<int>& predicted = result.predicted_frames;
+  const std::vector<std::string>& names = dataset.frames.at(sequence);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const fs::path mask_file = sequence_predictions / (names[i] + ".mask.png");
+    if (!fs::exists(mask_file)) continue;  // one of the first T − 1 frames
+    const int frame = static_cast<int>(i);  // the projection numbers the simulated frames in order
+    const fs::path folder = out / "frames" / frame_folder_name(frame);
+    const infer::Gray8Pixels mask = infer::read_gray8_png(mask_file, "predicted mask");
+    std::vector<std::uint8_t> prediction(mask.samples.size());
+    std::transform(mask.samples.begin(), mask.samples.end(), prediction.begin(), [](std::uint8_t v) { return v > 0 ? 1 : 0; });
+    matrix.add(infer::read_mask(dataset, sequence, names[i]), prediction);
+    fs::rename(mask_file, folder / "mask_pred.png");
+    fs::rename(sequence_predictions / (names[i] + ".probs.npy"), folder / "probs.npy");
+    predicted.push_back(frame);
+  }
+  if (predicted.empty()) throw std::runtime_error("no frame got a prediction");
+
+  result.person = matrix.metrics(1);
+  nlohmann::json& metrics = result.metrics;
+  metrics = infer::metrics_json(matrix, predicted.size());
+  metrics["scene"] = request.scene.string();
+  metrics["checkpoint"] = checkpoint.string();
+  metrics["variant"] = result.model.variant;
+  metrics["width"] = result.model.width;
+  metrics["first_predicted_frame"] = predicted.front();
+  write_file_atomically(out / "metrics.json", metrics.dump(2) + "\n");
+
+  stage = std::chrono::steady_clock::now();
+  std::vector<render::FrameData> shown;
+  for (int frame : spread(predicted, kGridColumns)) shown.push_back(render::read_frame(out, frame));
+  render::LayoutOptions layout;
+  cv::Mat3b strip;
+  if (shown.size() == 1) {
+    render::PanelRenderer renderer(render::PanelOptions{});
+    strip = render::figure1_strip(renderer, shown.front(), layout);
+  } else {
+    render::PanelOptions panel;
+    panel.width_px = kGridPanelWidthPx;
+    layout.panel = panel;
+    layout.radar_row = true;
+    layout.ground_truth_row = true;
+    render::PanelRenderer renderer(panel);
+    strip = render::grid_strip(renderer, shown, layout);
+  }
+  render::write_strip_png(out / "strip.png", strip);
+  result.render_s = seconds_since(stage);
+  return result;
+}
+
+}  // namespace radar4d::app

@@ -1,0 +1,53 @@
+// One scenario end to end, what `radar4d run` does and `radar4d stress` does per sweep point:
+// simulate the scene into OUT/frames/<000000>/ (app/simulation_output.hpp), project the frames
+// as the checkpoint's training set was (app/recorded_projection.hpp), predict each frame's
+// person mask (OUT/frames/<frame>/mask_pred.png and probs.npy), score the predictions against
+// the simulated ground truth (OUT/metrics.json, the paper's metrics) and render OUT/strip.png:
+// figure1 when one frame has a prediction, else a grid over up to six of them with radar and
+// ground-truth rows.
+//
+// A network taking T frames predicts frames T − 1 … N − 1 (each from itself and its T − 1
+// predecessors); the first T − 1 frames have no prediction and are not scored.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "infer/metrics/segmentation_metrics.hpp"
+#include "infer/model/network_module.hpp"
+
+namespace radar4d::app {
+
+struct ScenarioRequest {
+  std::filesystem::path scene;           // the scene file (named in messages when scene_text is given)
+  std::string scene_text;                // when not empty, the scene itself, read as if it were a
+  std::filesystem::path scene_base_dir;  // file in this folder
+  std::filesystem::path out;             // new, empty, or an earlier run's output (replaced)
+  std::optional<int> frames;             // default: the scene's
+  std::optional<std::uint64_t> seed;     // default: the scene's
+  std::filesystem::path checkpoint;
+  infer::RunOptions run;
+};
+
+struct ScenarioResult {
+  infer::CheckpointSummary model;
+  infer::ClassMetrics person;
+  std::vector<int> predicted_frames;
+  nlohmann::json metrics;  // what OUT/metrics.json holds
+  double simulate_s = 0, project_s = 0, infer_s = 0, render_s = 0;
+  double network_ms_per_frame = 0;
+};
+
+// The checkpoint's summary; UsageError when `frames` is set and below the network's T.
+infer::CheckpointSummary check_scenario_checkpoint(const std::filesystem::path& checkpoint, std::optional<int> frames);
+
+// InputError / UsageError for a bad scene, checkpoint or output folder, before anything is written.
+ScenarioResult run_scenario(const ScenarioRequest& request);
+
+}  // namespace radar4d::app
