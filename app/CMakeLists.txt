@@ -29,6 +29,7 @@ else()
     data_paths.cpp
     scenario_run.cpp
     run_command.cpp
+    stress_command.cpp
   )
   # The source tree is the last place the built-in scene and the shipped model are looked for.
   set_source_files_properties(data_paths.cpp PROPERTIES COMPILE_DEFINITIONS RADAR4D_SOURCE_ROOT="${RADAR4D_ROOT}")

@@ -19,5 +19,6 @@ Command add_train_command(CLI::App& app);
 Command add_eval_command(CLI::App& app);
 Command add_infer_command(CLI::App& app);
 Command add_run_command(CLI::App& app);
+Command add_stress_command(CLI::App& app);
 
 }  // namespace radar4d::app

@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   add(radar4d::app::add_project_command(app));
   add(radar4d::app::add_render_command(app));
   add(radar4d::app::add_golden_command(app));
+  add(radar4d::app::add_stress_command(app));
 #endif
   add(radar4d::app::add_models_command(app));
   add(radar4d::app::add_train_command(app));

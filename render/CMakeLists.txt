@@ -16,6 +16,7 @@ add_library(radar4d_render
   frame_folder.cpp
   panels.cpp
   layouts.cpp
+  metric_plot.cpp
 )
 target_link_libraries(radar4d_render
   PUBLIC radar4d_core radar4d_infer opencv_core

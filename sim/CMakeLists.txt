@@ -5,6 +5,7 @@ add_library(radar4d_sim
   scene/scene.cpp
   scene/yaml_reader.cpp
   scene/scene_loader.cpp
+  scene/sweep_file.cpp
   scene/scene_writer.cpp
   motion/trajectory.cpp
   radar/radar_params.cpp

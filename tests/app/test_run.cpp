@@ -1,11 +1,13 @@
-// `radar4d run` end to end with a small checkpoint trained here: the output layout, predictions
-// only for frames with T − 1 predecessors, metrics.json against an independent NumPy scoring of
-// the written masks, the masks equal to `radar4d infer` on the same frames, a rerun that replaces
-// the frames, and bad input.
+// `radar4d run` and `radar4d stress` end to end with a small checkpoint trained here: the output
+// layout, predictions only for frames with T − 1 predecessors, metrics.json against an
+// independent NumPy scoring of the written masks, the masks equal to `radar4d infer` on the same
+// frames, a rerun that replaces the frames, a two-point sweep's report, and bad input.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+
+#include <regex>
 
 #include "tests/support/cli_support.hpp"
 
@@ -144,6 +146,64 @@ TEST_F(RunCommand, BadInputIsExitCode2AndWritesNothing) {
              "none.yaml");
   EXPECT_FALSE(fs::exists(tmp / "a"));
   EXPECT_FALSE(fs::exists(tmp / "b"));
+}
+
+// A two-point distance sweep: the report's table has two rows of fractions, equal to the points'
+// own metrics.json, beside the HTML report, the plot and the worst-case strips.
+TEST_F(RunCommand, ATwoPointSweepWritesAReportWithTwoRows) {
+  TempDir tmp;
+  const fs::path sweep = tmp / "two_points.yaml";
+  write_text(sweep, "version: 1\nbase: " + kScene.string() +
+                        "\nframes: 3\nvary:\n  - key: people[0].position_m[0]\n    values: [6, 12]\n    label: distance_m\n");
+  const fs::path out = tmp / "stress";
+  const CommandResult stress =
+      run_radar4d("stress " + quote(sweep) + " --checkpoint " + quote(checkpoint()) + " --threads 2 --out " + quote(out), 300);
+  ASSERT_EQ(stress.exit_code, 0) << stress.err;
+  for (const char* file : {"report.md", "report.html", "report.json", "distance_m.png", "worst-1.png", "worst-2.png"}) {
+    EXPECT_TRUE(fs::is_regular_file(out / file)) << file;
+  }
+  const std::string markdown = read_text(out / "report.md");
+  const std::regex row(R"(\| (6|12) \| 1 \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \|)");
+  int rows = 0;
+  for (std::sregex_iterator it(markdown.begin(), markdown.end(), row), end; it != end; ++it, ++rows) {
+    for (int g = 2; g <= 5; ++g) {
+      const double value = std::stod((*it)[g].str());
+      EXPECT_GE(value, 0.0) << (*it)[0];
+      EXPECT_LE(value, 1.0) << (*it)[0];
+    }
+  }
+  EXPECT_EQ(rows, 2) << markdown;
+  const nlohmann::json report = read_json(out / "report.json");
+  ASSERT_EQ(report.at("points").size(), 2u);
+  for (const nlohmann::json& point : report.at("points")) {
+    const nlohmann::json own = read_json(out / point.at("folder").get<std::string>() / "metrics.json");
+    EXPECT_EQ(point.at("person"), own.at("person"));
+    EXPECT_EQ(point.at("frames"), own.at("frames"));
+  }
+  EXPECT_EQ(report.at("points")[0].at("values").at("distance_m"), "6");
+  EXPECT_THAT(read_text(out / "report.html"), HasSubstr("<table>"));
+}
+
+TEST_F(RunCommand, BadSweepsAreExitCode2NamingTheFileAndLineBeforeAnythingRuns) {
+  TempDir tmp;
+  auto stress = [&](const std::string& name, const std::string& vary) {
+    write_text(tmp / name, "version: 1\nbase: " + kScene.string() + "\nframes: 3\nvary:\n" + vary);
+    return run_radar4d("stress " + quote(tmp / name) + " --checkpoint " + quote(checkpoint()) + " --out " +
+                       quote(tmp / ("out-" + name)));
+  };
+  const CommandResult index = stress("index.yaml", "  - key: people[4].position_m[0]\n    values: [1, 2]\n");
+  EXPECT_EQ(index.exit_code, 2);
+  EXPECT_THAT(index.err, HasSubstr("index.yaml:5: "));
+  EXPECT_THAT(index.err, HasSubstr("people[4]"));
+  const CommandResult key = stress("key.yaml", "  - key: people[0].position_m[0]\n    values: [1, 2]\n    colour: red\n");
+  EXPECT_EQ(key.exit_code, 2);
+  EXPECT_THAT(key.err, HasSubstr("key.yaml:"));
+  EXPECT_THAT(key.err, HasSubstr("colour"));
+  // The second point's action is not a clip of the mesh: found before the first point runs.
+  const CommandResult clip = stress("clip.yaml", "  - key: people[0].action\n    values: [stand, fly]\n");
+  EXPECT_EQ(clip.exit_code, 2);
+  EXPECT_THAT(clip.err, HasSubstr("clip.yaml, point 2 (people[0].action = fly)"));
+  for (const char* name : {"index.yaml", "key.yaml", "clip.yaml"}) EXPECT_FALSE(fs::exists(tmp / (std::string("out-") + name)));
 }
 
 }  // namespace

@@ -2,7 +2,7 @@ radar4d_add_test(test_sim_radar
   SOURCES radar/test_analytic_physics.cpp radar/test_radar_model.cpp radar/test_ray_grid.cpp radar/test_particles_radar.cpp
   LIBS radar4d_sim)
 radar4d_add_test(test_sim_scene
-  SOURCES scene/test_scene_loader.cpp motion/test_trajectory.cpp
+  SOURCES scene/test_scene_loader.cpp scene/test_sweep_file.cpp motion/test_trajectory.cpp
   LIBS radar4d_sim)
 radar4d_add_test(test_sim_geometry
   SOURCES geometry/test_ray_caster.cpp

@@ -1,0 +1,275 @@
+// radar4d stress SWEEP --checkpoint CKPT --out DIR: every point of a sweep (sim/scene/sweep_file.hpp)
+// run as `radar4d run` runs a scene (app/scenario_run.hpp) into DIR/points/<NN>/, then the
+// report: DIR/report.json, report.md and report.html with the table (person Dice, IoU,
+// precision and recall per point), per axis a PNG plot of Dice, IoU and recall against the
+// swept value (the mean over the other axes' values in a grid), and the strips of the worst
+// points (lowest person Dice) as DIR/worst-<k>.png.
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "app/run_options.hpp"
+#include "app/scenario_run.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "render/layouts.hpp"
+#include "render/metric_plot.hpp"
+#include "sim/scene/scene_loader.hpp"
+#include "sim/scene/sweep_file.hpp"
+#include "sim/simulator.hpp"
+
+namespace radar4d::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kWorstShown = 2;
+
+struct StressOptions {
+  std::string sweep;
+  std::string checkpoint;
+  std::string out = "out/stress";
+  std::optional<int> frames;
+  infer::RunOptions run;
+};
+
+struct PointResult {
+  std::vector<std::string> shown;  // per axis
+  std::size_t frames = 0;
+  infer::ClassMetrics person;
+  fs::path folder;
+};
+
+std::string point_name(std::size_t index, std::size_t count) {
+  const int digits = count > 100 ? 3 : 2;
+  char name[16];
+  std::snprintf(name, sizeof name, "%0*zu", digits, index);
+  return name;
+}
+
+std::string fixed4(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4f", value);
+  return text;
+}
+
+// Plain names for files: letters, digits, '_', '-', '.'; others become '_'.
+std::string file_stem(const std::string& label) {
+  std::string stem;
+  for (char c : label) stem += (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.') ? c : '_';
+  return stem.empty() ? "axis" : stem;
+}
+
+std::string html_escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else out += c;
+  }
+  return out;
+}
+
+// Per axis value, the mean of a metric over the points with that value.
+std::vector<double> axis_means(const sim::Sweep& sweep, const std::vector<PointResult>& results, std::size_t axis,
+                               double (*metric)(const infer::ClassMetrics&)) {
+  std::vector<double> sum(sweep.axes[axis].shown.size(), 0.0), count(sweep.axes[axis].shown.size(), 0.0);
+  for (std::size_t p = 0; p < results.size(); ++p) {
+    const std::size_t v = sweep.points[p].value_index[axis];
+    sum[v] += metric(results[p].person);
+    count[v] += 1;
+  }
+  for (std::size_t v = 0; v < sum.size(); ++v) sum[v] = count[v] > 0 ? sum[v] / count[v] : std::numeric_limits<double>::quiet_NaN();
+  return sum;
+}
+
+struct Report {
+  std::string markdown;
+  std::string html;
+  nlohmann::json json;
+};
+
+Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& results, const fs::path& checkpoint,
+                   const std::vector<std::string>& plots, const std::vector<std::size_t>& worst, const fs::path& out) {
+  Report r;
+  std::ostringstream md, html;
+  md << "# Stress report: " << sweep.file.filename().string() << "\n\n"
+     << "Base scene `" << sweep.base.string() << "`, checkpoint `" << checkpoint.string() << "`, " << results.size()
+     << " points. Person metrics over each point's predicted frames (tmva4d.md).\n\n|";
+  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Stress report: " << html_escape(sweep.file.filename().string())
+       << "</title>\n<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}"
+          "td,th{border:1px solid #999;padding:4px 10px;text-align:right}img{max-width:100%}</style></head><body>\n"
+       << "<h1>Stress report: " << html_escape(sweep.file.filename().string()) << "</h1>\n<p>Base scene <code>"
+       << html_escape(sweep.base.string()) << "</code>, checkpoint <code>" << html_escape(checkpoint.string()) << "</code>, "
+       << results.size() << " points.</p>\n<table>\n<tr>";
+  std::string rule = "|";
+  for (const sim::SweepAxis& axis : sweep.axes) {
+    md << " " << axis.label << " |";
+    rule += " --- |";
+    html << "<th>" << html_escape(axis.label) << "</th>";
+  }
+  md << " frames | dice | iou | precision | recall |\n" << rule << " --- | --- | --- | --- | --- |\n";
+  html << "<th>frames</th><th>dice</th><th>iou</th><th>precision</th><th>recall</th></tr>\n";
+  r.json["sweep"] = sweep.file.string();
+  r.json["base"] = sweep.base.string();
+  r.json["checkpoint"] = checkpoint.string();
+  r.json["points"] = nlohmann::json::array();
+  for (const PointResult& p : results) {
+    md << "|";
+    html << "<tr>";
+    nlohmann::json entry;
+    for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+      md << " " << p.shown[a] << " |";
+      html << "<td>" << html_escape(p.shown[a]) << "</td>";
+      entry["values"][sweep.axes[a].label] = p.shown[a];
+    }
+    md << " " << p.frames << " | " << fixed4(p.person.dice) << " | " << fixed4(p.person.iou) << " | "
+       << fixed4(p.person.precision) << " | " << fixed4(p.person.recall) << " |\n";
+    html << "<td>" << p.frames << "</td><td>" << fixed4(p.person.dice) << "</td><td>" << fixed4(p.person.iou) << "</td><td>"
+         << fixed4(p.person.precision) << "</td><td>" << fixed4(p.person.recall) << "</td></tr>\n";
+    entry["frames"] = p.frames;
+    entry["person"] = infer::to_json(p.person);
+    entry["folder"] = fs::relative(p.folder, out).string();
+    r.json["points"].push_back(entry);
+  }
+  html << "</table>\n";
+  for (std::size_t a = 0; a < plots.size(); ++a) {
+    md << "\n![Dice, IoU and recall against " << sweep.axes[a].label << "](" << plots[a] << ")\n";
+    html << "<h2>Against " << html_escape(sweep.axes[a].label) << "</h2>\n<img src=\"" << plots[a] << "\" alt=\"plot\">\n";
+  }
+  md << "\n## Worst cases (lowest person Dice)\n";
+  html << "<h2>Worst cases (lowest person Dice)</h2>\n";
+  for (std::size_t k = 0; k < worst.size(); ++k) {
+    const PointResult& p = results[worst[k]];
+    std::string where;
+    for (std::size_t a = 0; a < sweep.axes.size(); ++a) where += (a ? ", " : "") + sweep.axes[a].label + " = " + p.shown[a];
+    const std::string image = "worst-" + std::to_string(k + 1) + ".png";
+    md << "\n" << k + 1 << ". " << where << ": Dice " << fixed4(p.person.dice) << " (`" << fs::relative(p.folder, out).string()
+       << "`)\n\n   ![" << where << "](" << image << ")\n";
+    html << "<h3>" << k + 1 << ". " << html_escape(where) << ": Dice " << fixed4(p.person.dice) << "</h3>\n<img src=\"" << image
+         << "\" alt=\"strip\">\n";
+  }
+  html << "</body></html>\n";
+  r.markdown = md.str();
+  r.html = html.str();
+  return r;
+}
+
+// "distance.yaml, point 3 (distance_m = 20)", how a point is named in messages.
+std::string point_label(const sim::Sweep& sweep, std::size_t p) {
+  std::string where;
+  for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+    where += (a ? ", " : "") + sweep.axes[a].label + " = " + sweep.axes[a].shown[sweep.points[p].value_index[a]];
+  }
+  return sweep.file.filename().string() + ", point " + std::to_string(p + 1) + " (" + where + ")";
+}
+
+int run_stress(const StressOptions& options) {
+  const sim::Sweep sweep = sim::load_sweep(options.sweep);  // every point checked as a scene
+  const std::optional<int> frames = options.frames ? options.frames : sweep.frames;
+  const fs::path checkpoint = options.checkpoint;
+  check_scenario_checkpoint(checkpoint, frames);
+  // Each point's world is built once before anything runs: meshes and their clips are checked
+  // there (an action a mesh lacks), so a bad point fails the sweep before it writes anything.
+  for (std::size_t p = 0; p < sweep.points.size(); ++p) {
+    const sim::Scene scene = sim::load_scene_from_text(sweep.points[p].scene_yaml, point_label(sweep, p),
+                                                       sweep.base.parent_path());
+    const sim::Simulator check(scene);
+  }
+  const fs::path out = options.out;
+  std::error_code ec;
+  if (fs::exists(out, ec) && !fs::is_empty(out, ec) && !fs::is_regular_file(out / "report.json", ec)) {
+    throw UsageError("--out " + out.string() + " is not empty and not an earlier radar4d stress output");
+  }
+  fs::remove_all(out / "points", ec);  // an earlier report's points
+  fs::create_directories(out / "points", ec);
+  if (ec) throw UsageError("cannot create output folder " + out.string() + ": " + ec.message());
+
+  std::vector<PointResult> results;
+  for (std::size_t p = 0; p < sweep.points.size(); ++p) {
+    const sim::SweepPoint& point = sweep.points[p];
+    PointResult result;
+    std::string where;
+    for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+      result.shown.push_back(sweep.axes[a].shown[point.value_index[a]]);
+      where += (a ? ", " : "") + sweep.axes[a].label + " = " + result.shown.back();
+    }
+    spdlog::info("stress: point {}/{}: {}", p + 1, sweep.points.size(), where);
+    ScenarioRequest request;
+    request.scene = point_label(sweep, p);
+    request.scene_text = point.scene_yaml;
+    request.scene_base_dir = sweep.base.parent_path();
+    request.out = out / "points" / point_name(p, sweep.points.size());
+    request.frames = frames;
+    request.checkpoint = checkpoint;
+    request.run = options.run;
+    const ScenarioResult scenario = run_scenario(request);
+    result.frames = scenario.predicted_frames.size();
+    result.person = scenario.person;
+    result.folder = request.out;
+    results.push_back(std::move(result));
+  }
+
+  std::vector<std::string> plots;
+  for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+    const sim::SweepAxis& axis = sweep.axes[a];
+    const std::vector<render::PlotSeries> series = {
+        {"Dice", axis_means(sweep, results, a, [](const infer::ClassMetrics& m) { return m.dice; }), cv::Scalar(40, 150, 40)},
+        {"IoU", axis_means(sweep, results, a, [](const infer::ClassMetrics& m) { return m.iou; }), cv::Scalar(180, 90, 20)},
+        {"recall", axis_means(sweep, results, a, [](const infer::ClassMetrics& m) { return m.recall; }), cv::Scalar(30, 30, 200)},
+    };
+    const std::string file = file_stem(axis.label) + ".png";
+    render::write_strip_png(out / file, render::metric_plot("person metrics against " + axis.label +
+                                                                 (sweep.axes.size() > 1 ? " (mean over the other axes)" : ""),
+                                                             axis.label, axis.plotted, axis.shown, series));
+    plots.push_back(file);
+  }
+  std::vector<std::size_t> order(results.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return results[a].person.dice < results[b].person.dice; });
+  order.resize(std::min<std::size_t>(order.size(), kWorstShown));
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    fs::copy_file(results[order[k]].folder / "strip.png", out / ("worst-" + std::to_string(k + 1) + ".png"),
+                  fs::copy_options::overwrite_existing);
+  }
+  const Report report = make_report(sweep, results, checkpoint, plots, order, out);
+  write_file_atomically(out / "report.md", report.markdown);
+  write_file_atomically(out / "report.html", report.html);
+  write_file_atomically(out / "report.json", report.json.dump(2) + "\n");
+
+  std::printf("%s", report.markdown.substr(0, report.markdown.find("\n![")).c_str());
+  std::printf("\nwrote %s, report.html and report.json\n", (out / "report.md").string().c_str());
+  std::fflush(stdout);
+  return 0;
+}
+
+}  // namespace
+
+Command add_stress_command(CLI::App& app) {
+  auto options = std::make_shared<StressOptions>();
+  CLI::App* cmd = app.add_subcommand("stress", "Run a sweep of scenes and report the person metrics per sweep point");
+  cmd->add_option("sweep", options->sweep, "Sweep file (YAML, version 1; scenes/stress/)")->required();
+  cmd->add_option("--checkpoint", options->checkpoint, "Native checkpoint")->required();
+  cmd->add_option("--out", options->out, "Output folder: report.md, report.html, report.json, plots, points/")
+      ->capture_default_str();
+  cmd->add_option("--frames", options->frames, "Frames per point (default: the sweep's, else the base scene's)")
+      ->check(CLI::Range(1, 100000));
+  add_run_options(*cmd, options->run);
+  return [options]() { return run_stress(*options); };
+}
+
+}  // namespace radar4d::app
