@@ -7,7 +7,7 @@
 namespace radar4d::app {
 
 // Relative to the data root.
-inline constexpr const char* kDefaultSceneName = "scenes/demo/carwash_spray_walk.yaml";
+inline constexpr const char* kDefaultSceneName = "scenes/demo/mine_dust_walk.yaml";
 inline constexpr const char* kShippedModelName = "assets/models/default/model.ckpt";
 
 // The first of: $RADAR4D_DATA_DIR; the folder above the executable's (build/radar4d in the

@@ -1,4 +1,4 @@
-# The built-in scene of `radar4d run`: a car wash hall in water spray, stationary rig at the
+# The second demo scene of `radar4d run` (the built-in one is mine_dust_walk.yaml): a car wash hall in water spray, stationary rig at the
 # entrance; a worker walks across the lane at 9-10 m, behind the spray curtain (3-7 m), which
 # blinds the color camera. It is held out of the scene library on purpose: the shipped model
 # (assets/models/default/) was trained on datasets generated from scenes/*.yaml, so this

@@ -1,7 +1,7 @@
-# Ego-motion: the rig drives into the car wash at 0-5 m/s (its trajectory's end point at 6 s
-# sets the speed) while a worker walks across the bay at 14 m.
+# Ego-motion: the rig drives into the mine drift at 0-5 m/s (its trajectory's end point at 6 s
+# sets the speed) towards a miner standing at 14 m (who is 8 m away after 12 frames at 5 m/s).
 version: 1
-base: ../carwash_walk_ego.yaml
+base: ego_mine.yaml
 frames: 12
 vary:
   - key: ego.trajectory[1].position_m[0]

@@ -1,0 +1,35 @@
+# Base scene of ego_speed.yaml: the clear mine drift, a miner standing at 14 m, the rig driving
+# towards him (1 m/s here; the sweep moves the trajectory's end point at 6 s).
+version: 1
+name: ego_mine
+seed: 107
+frames: 40
+frame_rate_hz: 10
+tags: {environment: mine, motion: ego-motion, visibility: clear, action: stand}
+
+world:
+  - mesh: assets/environments/mine.glb
+    material: rock
+
+ego:
+  trajectory:
+    - {t_s: 0.0, position_m: [0, 0, 0], rpy_deg: [0, 0, 0]}
+    - {t_s: 6.0, position_m: [6, 0, 0], rpy_deg: [0, 0, 0]}
+
+sensors:
+  radar:
+    preset: hugin-a3
+    mount: {position_m: [0.5, 0, 1.5], rpy_deg: [0, 0, 0]}
+  thermal:
+    width_px: 640
+    height_px: 512
+    hfov_deg: 45
+    mount: {position_m: [0.5, 0.05, 1.45]}
+  camera:
+    width_px: 640
+    height_px: 512
+    hfov_deg: 60
+    mount: {position_m: [0.5, -0.05, 1.45]}
+
+people:
+  - {model: humanoid, height_m: 1.75, action: stand, position_m: [14, -0.3, 0], heading_deg: 180}
