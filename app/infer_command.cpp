@@ -63,8 +63,9 @@ int run_infer(InferOptions& options) {
                      "full build's radar4d project, or with radar4d infer there)");
 #else
     projected.emplace(request.out / ".radar4d-projected");
-    CheckpointProjectionRequest projection{options.input, options.checkpoint, projected->folder(), std::nullopt,
-                                           std::nullopt, "radar4d infer"};
+    CheckpointProjectionRequest projection{options.input, options.checkpoint,
+                                           infer::network_module().describe_checkpoint(options.checkpoint).meta,
+                                           projected->folder(), std::nullopt, std::nullopt, "radar4d infer"};
     if (!options.calib.empty()) projection.calibration = options.calib;
     if (options.layout != "auto") {
       projection.layout = infer::pcd_layout_from_string(options.layout);

@@ -12,7 +12,6 @@
 #include "infer/dataset/recorded_sequences.hpp"
 #include "infer/io/calibration_file.hpp"
 #include "infer/io/png_codec.hpp"
-#include "infer/model/network_module.hpp"
 
 namespace radar4d::app {
 namespace {
@@ -152,7 +151,7 @@ namespace radar4d::app {
 
 infer::DatasetSummary project_for_checkpoint(const CheckpointProjectionRequest& request) {
   const std::string checkpoint = request.checkpoint.string();
-  const nlohmann::json meta = infer::network_module().describe_checkpoint(request.checkpoint).meta;
+  const nlohmann::json& meta = request.checkpoint_meta;
   RecordedProjectionRequest projection;
   projection.pcd_dir = request.input;
   projection.out = request.out;

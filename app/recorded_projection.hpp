@@ -6,6 +6,8 @@
 // every input has been read once.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -35,12 +37,13 @@ struct RecordedProjectionRequest {
 infer::DatasetSummary project_recorded_sequences(const RecordedProjectionRequest& request);
 
 // Recorded input (PCD sequences or `radar4d simulate` output) projected into `out` as the
-// training set of `checkpoint` was: with its point statistics and realization (measured from the
-// input, and said, when the checkpoint records none), one Train split. What `radar4d infer`
-// and `radar4d run` do before inference.
+// training set of `checkpoint` was: with the point statistics and realization of its metadata
+// (measured from the input, and said, when it records none), one Train split. What `radar4d
+// infer` and `radar4d run` do before inference.
 struct CheckpointProjectionRequest {
   std::filesystem::path input;
-  std::filesystem::path checkpoint;
+  std::filesystem::path checkpoint;  // named in messages
+  nlohmann::json checkpoint_meta;    // its metadata (NetworkModule::describe_checkpoint)
   std::filesystem::path out;
   std::optional<std::filesystem::path> calibration;
   std::optional<infer::PcdLayout> layout;

@@ -98,7 +98,7 @@ ScenarioResult run_scenario(const ScenarioRequest& request) {
 
   auto stage = std::chrono::steady_clock::now();
   const ScratchFolder projected(out / ".radar4d-projected");
-  project_for_checkpoint({out, checkpoint, projected.folder(), std::nullopt, std::nullopt, "radar4d run"});
+  project_for_checkpoint({out, checkpoint, result.model.meta, projected.folder(), std::nullopt, std::nullopt, "radar4d run"});
   const infer::Dataset4dIndex dataset = infer::open_dataset4d(projected.folder());
   result.project_s = seconds_since(stage);
 

@@ -54,7 +54,7 @@ struct PointResult {
 
 std::string point_name(std::size_t index, std::size_t count) {
   const int digits = count > 100 ? 3 : 2;
-  char name[16];
+  char name[32];
   std::snprintf(name, sizeof name, "%0*zu", digits, index);
   return name;
 }
@@ -154,8 +154,7 @@ Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& resu
   html << "<h2>Worst cases (lowest person Dice)</h2>\n";
   for (std::size_t k = 0; k < worst.size(); ++k) {
     const PointResult& p = results[worst[k]];
-    std::string where;
-    for (std::size_t a = 0; a < sweep.axes.size(); ++a) where += (a ? ", " : "") + sweep.axes[a].label + " = " + p.shown[a];
+    const std::string where = sim::point_values(sweep, worst[k]);
     const std::string image = "worst-" + std::to_string(k + 1) + ".png";
     md << "\n" << k + 1 << ". " << where << ": Dice " << fixed4(p.person.dice) << " (`" << fs::relative(p.folder, out).string()
        << "`)\n\n   ![" << where << "](" << image << ")\n";
@@ -168,15 +167,6 @@ Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& resu
   return r;
 }
 
-// "distance.yaml, point 3 (distance_m = 20)", how a point is named in messages.
-std::string point_label(const sim::Sweep& sweep, std::size_t p) {
-  std::string where;
-  for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
-    where += (a ? ", " : "") + sweep.axes[a].label + " = " + sweep.axes[a].shown[sweep.points[p].value_index[a]];
-  }
-  return sweep.file.filename().string() + ", point " + std::to_string(p + 1) + " (" + where + ")";
-}
-
 int run_stress(const StressOptions& options) {
   const sim::Sweep sweep = sim::load_sweep(options.sweep);  // every point checked as a scene
   const std::optional<int> frames = options.frames ? options.frames : sweep.frames;
@@ -185,7 +175,7 @@ int run_stress(const StressOptions& options) {
   // Each point's world is built once before anything runs: meshes and their clips are checked
   // there (an action a mesh lacks), so a bad point fails the sweep before it writes anything.
   for (std::size_t p = 0; p < sweep.points.size(); ++p) {
-    const sim::Scene scene = sim::load_scene_from_text(sweep.points[p].scene_yaml, point_label(sweep, p),
+    const sim::Scene scene = sim::load_scene_from_text(sweep.points[p].scene_yaml, sim::point_label(sweep, p),
                                                        sweep.base.parent_path());
     const sim::Simulator check(scene);
   }
@@ -202,14 +192,10 @@ int run_stress(const StressOptions& options) {
   for (std::size_t p = 0; p < sweep.points.size(); ++p) {
     const sim::SweepPoint& point = sweep.points[p];
     PointResult result;
-    std::string where;
-    for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
-      result.shown.push_back(sweep.axes[a].shown[point.value_index[a]]);
-      where += (a ? ", " : "") + sweep.axes[a].label + " = " + result.shown.back();
-    }
-    spdlog::info("stress: point {}/{}: {}", p + 1, sweep.points.size(), where);
+    for (std::size_t a = 0; a < sweep.axes.size(); ++a) result.shown.push_back(sweep.axes[a].shown[point.value_index[a]]);
+    spdlog::info("stress: point {}/{}: {}", p + 1, sweep.points.size(), sim::point_values(sweep, p));
     ScenarioRequest request;
-    request.scene = point_label(sweep, p);
+    request.scene = sim::point_label(sweep, p);
     request.scene_text = point.scene_yaml;
     request.scene_base_dir = sweep.base.parent_path();
     request.out = out / "points" / point_name(p, sweep.points.size());

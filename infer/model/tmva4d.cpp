@@ -216,10 +216,8 @@ Tmva4dNetImpl::Tmva4dNetImpl(const Tmva4dOptions& options)
       filters_(scaled_channels(128, options.width)),
       convlstm_time_padding_(options.convlstm_time_padding) {
   if (options.classes < 1) throw std::invalid_argument("TMVA4D: classes must be at least 1");
-  if (variant_->temporal == TemporalKind::kConvLstm ? (convlstm_time_padding_ != 0 && convlstm_time_padding_ != 1)
-                                                    : convlstm_time_padding_ != 1) {
-    throw UsageError("ConvLSTM time padding " + std::to_string(convlstm_time_padding_) + ": " + variant_->name +
-                     (variant_->temporal == TemporalKind::kConvLstm ? " takes 0 or 1" : " has no such option (only 1)"));
+  if (const std::string error = convlstm_time_padding_error(*variant_, convlstm_time_padding_); !error.empty()) {
+    throw UsageError("ConvLSTM time padding " + std::to_string(convlstm_time_padding_) + " for " + variant_->name + ": " + error);
   }
   const std::int64_t f = filters_;
   const std::int64_t h = variant_->lstm_hidden > 0 ? scaled_channels(variant_->lstm_hidden, width_) : 0;

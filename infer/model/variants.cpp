@@ -41,4 +41,9 @@ int scaled_channels(int full, double width) {
   return std::max(1, static_cast<int>(std::lround(full * width)));
 }
 
+std::string convlstm_time_padding_error(const VariantInfo& variant, std::int64_t padding) {
+  if (variant.temporal == TemporalKind::kConvLstm) return padding == 0 || padding == 1 ? "" : "expected 0 or 1";
+  return padding == 1 ? "" : "applies to tmva4d-convlstm only";
+}
+
 }  // namespace radar4d::infer

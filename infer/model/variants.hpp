@@ -39,4 +39,8 @@ const VariantInfo& tmva4d_variant(std::string_view name);
 // Throws radar4d::UsageError unless 0 < width <= 4.
 int scaled_channels(int full, double width);
 
+// Why `padding` is not a ConvLSTM time padding `variant` takes ("" when it is): the 3D blocks of
+// tmva4d-convlstm take 0 or 1 (infer/model/tmva4d.hpp); the other variants have only the spec's 1.
+std::string convlstm_time_padding_error(const VariantInfo& variant, std::int64_t padding);
+
 }  // namespace radar4d::infer

@@ -191,10 +191,8 @@ TrainResult train_tmva4d(const TrainRequest& request) {
   check_request(request);
   const VariantInfo& variant = tmva4d_variant(request.variant);
   scaled_channels(128, request.width);  // rejects a bad width before any work
-  if (variant.temporal == TemporalKind::kConvLstm ? request.convlstm_time_padding < 0 || request.convlstm_time_padding > 1
-                                                 : request.convlstm_time_padding != 1) {
-    throw UsageError("--convlstm-time-padding " + std::to_string(request.convlstm_time_padding) + ": " +
-                     (variant.temporal == TemporalKind::kConvLstm ? "expected 0 or 1" : "applies to tmva4d-convlstm only"));
+  if (const std::string error = convlstm_time_padding_error(variant, request.convlstm_time_padding); !error.empty()) {
+    throw UsageError("--convlstm-time-padding " + std::to_string(request.convlstm_time_padding) + ": " + error);
   }
   const int frames = request.frames == 0 ? variant.frames : request.frames;
   if (frames != variant.frames) {

@@ -224,15 +224,22 @@ Sweep load_sweep(const std::string& file, const SceneLoadOptions& options) {
     out << scene;
     point.scene_yaml = std::string(out.c_str()) + "\n";
     // The point must be a good scene; its errors name the sweep point.
-    std::string label = sweep.file.filename().string() + ", point " + std::to_string(p + 1) + " (";
-    for (std::size_t a = 0; a < specs.size(); ++a) {
-      label += (a ? ", " : "") + sweep.axes[a].label + " = " + sweep.axes[a].shown[point.value_index[a]];
-    }
-    label += ")";
-    load_scene_from_text(point.scene_yaml, label, sweep.base.parent_path(), options);
     sweep.points.push_back(std::move(point));
+    load_scene_from_text(sweep.points.back().scene_yaml, point_label(sweep, p), sweep.base.parent_path(), options);
   }
   return sweep;
+}
+
+std::string point_values(const Sweep& sweep, std::size_t p) {
+  std::string values;
+  for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+    values += (a ? ", " : "") + sweep.axes[a].label + " = " + sweep.axes[a].shown[sweep.points[p].value_index[a]];
+  }
+  return values;
+}
+
+std::string point_label(const Sweep& sweep, std::size_t p) {
+  return sweep.file.filename().string() + ", point " + std::to_string(p + 1) + " (" + point_values(sweep, p) + ")";
 }
 
 }  // namespace radar4d::sim

@@ -42,4 +42,9 @@ struct Sweep {
 // points.
 Sweep load_sweep(const std::string& file, const SceneLoadOptions& options = {});
 
+// Point `p`'s values, "distance_m = 20, action = lie", and the point as messages name it,
+// "distance.yaml, point 3 (distance_m = 20)".
+std::string point_values(const Sweep& sweep, std::size_t p);
+std::string point_label(const Sweep& sweep, std::size_t p);
+
 }  // namespace radar4d::sim
