@@ -24,6 +24,7 @@
 #include "core/frame_naming.hpp"
 #include "core/random.hpp"
 #include "sim/scene/scene_loader.hpp"
+#include "sim/scene/sweep_file.hpp"
 #include "sim/simulator.hpp"
 
 namespace radar4d::app {
@@ -233,19 +234,42 @@ int generate_dataset(const GenerateRequest& request) {
   // 1. Every scene is read and checked before anything is written.
   std::vector<PlannedSequence> sequences;
   std::set<std::string> names;
-  for (const std::string& file : request.scenes) {
-    PlannedSequence s;
-    s.scene_file = file;
-    s.name = sequence_name_of(file);
+  // `fixed_frames`: a sweep that gives its points' frames keeps them under --frames (the more
+  // specific file wins), so one run can mix long library scenes with short variations.
+  const auto plan_sequence = [&](PlannedSequence s, sim::Scene scene, std::optional<int> fixed_frames) {
     if (!names.insert(s.name).second) {
-      throw InputError(file, 0, "two scenes would both make sequence '" + s.name + "': rename one file");
+      throw InputError(s.scene_file, 0, "two scenes would both make sequence '" + s.name + "': rename one file");
     }
-    s.scene = std::make_unique<sim::Scene>(sim::load_scene(file));
+    s.scene = std::make_unique<sim::Scene>(std::move(scene));
     if (request.seed) s.scene->seed = *request.seed;
-    s.frames = request.frames.value_or(s.scene->frames);
+    s.frames = fixed_frames.value_or(request.frames.value_or(s.scene->frames));
     s.scene->frames = s.frames;
     s.scene_digest = hex_digest(sim::resolved_scene_yaml(*s.scene));
     sequences.push_back(std::move(s));
+  };
+  for (const std::string& file : request.scenes) {
+    if (!sim::is_sweep_file(file)) {
+      PlannedSequence s;
+      s.scene_file = file;
+      s.name = sequence_name_of(file);
+      plan_sequence(std::move(s), sim::load_scene(file), std::nullopt);
+      continue;
+    }
+    // A sweep file: one sequence per point, "<sweep>-01", "-02", ..., all in one split group
+    // (the sweep's name unless the base scene names a group), since they are variations of one
+    // scene.
+    const sim::Sweep sweep = sim::load_sweep(file);
+    const std::string stem = sequence_name_of(file);
+    for (std::size_t p = 0; p < sweep.points.size(); ++p) {
+      PlannedSequence s;
+      s.scene_file = sim::point_label(sweep, p);
+      char suffix[16];
+      std::snprintf(suffix, sizeof suffix, "-%02zu", p + 1);
+      s.name = stem + suffix;
+      sim::Scene scene = sim::load_scene_from_text(sweep.points[p].scene_yaml, s.scene_file, sweep.base.parent_path());
+      scene.tags.try_emplace(std::string(infer::kSplitGroupTag), stem);
+      plan_sequence(std::move(s), std::move(scene), sweep.frames);
+    }
   }
   std::string fixed_from;
   const infer::PointStatistics stats = preset_statistics(sequences, &fixed_from);

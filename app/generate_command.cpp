@@ -56,9 +56,9 @@ Command add_generate_command(CLI::App& app) {
   auto options = std::make_shared<GenerateOptions>();
   CLI::App* cmd = app.add_subcommand(
       "generate", "Make a Dataset4d dataset (five-view heatmaps, EA masks, thermal images) from scenes, one sequence per scene");
-  cmd->add_option("scenes", options->scenes, "Scene files (YAML, version 1); each becomes a sequence named after its file");
+  cmd->add_option("scenes", options->scenes, "Scene files (YAML, version 1); each becomes a sequence named after its file. A sweep file (scene-format.md) gives one sequence per point, <sweep>-01, -02, ..., in one split group");
   cmd->add_option("--out", options->out, "Output folder; the dataset goes into OUT/Dataset4d")->capture_default_str();
-  cmd->add_option("--frames", options->frames, "Frames per scene (default: each scene's)")->check(CLI::Range(1, 10000000));
+  cmd->add_option("--frames", options->frames, "Frames per scene (default: each scene's; a sweep file's own frames: wins for its points)")->check(CLI::Range(1, 10000000));
   cmd->add_option("--seed", options->seed, "Run seed for every scene (default: each scene's)");
   cmd->add_option("--split-seed", options->split_seed, "Seed of the sequence-to-split assignment (default: --seed, else 0)");
   std::string names;

@@ -100,17 +100,26 @@ std::map<std::string, Split> assign_splits(const std::vector<SequenceInfo>& sequ
   }
   if (total <= 0) throw std::invalid_argument("split ratios sum to 0");
 
-  // Keyed by name, so the order the scenes were given in does not matter.
+  // Groups keyed by name, so the order the scenes were given in does not matter.
+  std::map<std::string, std::pair<double, std::vector<const SequenceInfo*>>> groups;
+  for (const SequenceInfo& s : sequences) {
+    const auto tag = s.tags.find(std::string(kSplitGroupTag));
+    auto& group = groups[tag != s.tags.end() ? tag->second : s.name];
+    // A sequence of 0 frames still counts, so consecutive empty sequences spread over the splits.
+    group.first += std::max<double>(1.0, static_cast<double>(s.frames));
+    group.second.push_back(&s);
+  }
   const CounterRng rng(seed, 0, RandomStream::kDatasetSplit);
-  std::vector<std::pair<std::uint64_t, const SequenceInfo*>> order;
-  for (const SequenceInfo& s : sequences) order.emplace_back(rng.bits(fnv1a64(s.name)), &s);
+  using Group = std::pair<const std::string, std::pair<double, std::vector<const SequenceInfo*>>>;
+  std::vector<std::pair<std::uint64_t, const Group*>> order;
+  for (const Group& g : groups) order.emplace_back(rng.bits(fnv1a64(g.first)), &g);
   std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
-    return a.first != b.first ? a.first < b.first : a.second->name < b.second->name;
+    return a.first != b.first ? a.first < b.first : a.second->first < b.second->first;
   });
 
   std::array<double, 3> assigned = {0, 0, 0};
   std::map<std::string, Split> out;
-  for (const auto& [key, sequence] : order) {
+  for (const auto& [key, group] : order) {
     (void)key;
     // The split whose frames are furthest below its target share: assigned / share smallest
     // (ties go to the earlier split); a split with share 0 gets nothing.
@@ -124,9 +133,8 @@ std::map<std::string, Split> assign_splits(const std::vector<SequenceInfo>& sequ
         best = s;
       }
     }
-    // A sequence of 0 frames still counts, so consecutive empty sequences spread over the splits.
-    assigned[best] += std::max<double>(1.0, static_cast<double>(sequence->frames));
-    out[sequence->name] = kSplits[static_cast<std::size_t>(best)];
+    assigned[best] += group->second.first;
+    for (const SequenceInfo* sequence : group->second.second) out[sequence->name] = kSplits[static_cast<std::size_t>(best)];
   }
   return out;
 }

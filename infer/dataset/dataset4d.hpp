@@ -49,10 +49,15 @@ struct SequenceInfo {
   std::map<std::string, std::string> tags;  // environment, motion, visibility, action, ...
 };
 
-// Whole sequences to splits, deterministic in `seed`: the sequences are put in a seeded random
-// order, then each goes to the split furthest below its share of frames (relative to its
+// The tag that keeps sequences together in one split: sequences with the same `group` tag (a
+// scene and its twin in other weather, the points of one sweep) are one unit of the split, so
+// no near-copy of a Test sequence trains. A sequence without the tag is its own group.
+inline constexpr std::string_view kSplitGroupTag = "group";
+
+// Whole groups of sequences to splits, deterministic in `seed`: the groups are put in a seeded
+// random order, then each goes to the split furthest below its share of frames (relative to its
 // target), so the frame fractions approach the ratios. With three or more sequences and three
-// non-zero ratios every split gets at least one sequence. std::invalid_argument for ratios that
+// non-zero ratios every split gets at least one group. std::invalid_argument for ratios that
 // are negative or sum to 0.
 std::map<std::string, Split> assign_splits(const std::vector<SequenceInfo>& sequences, const SplitRatios& ratios,
                                            std::uint64_t seed);

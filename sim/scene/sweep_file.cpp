@@ -126,6 +126,15 @@ std::string shown_text(const YAML::Node& value) {
 
 }  // namespace
 
+bool is_sweep_file(const std::string& file) {
+  try {
+    const YAML::Node root = YAML::LoadFile(file);
+    return root.IsMap() && root["base"] && root["vary"];
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 Sweep load_sweep(const std::string& file, const SceneLoadOptions& options) {
   const YamlDocument doc = YamlDocument::load(file);
   YamlMap root(doc, doc.root(), "");

@@ -42,6 +42,10 @@ struct Sweep {
 // points.
 Sweep load_sweep(const std::string& file, const SceneLoadOptions& options = {});
 
+// Whether `file` reads as a sweep (a YAML map with `base` and `vary`) rather than a scene; false
+// for anything unreadable, which the scene loader then reports.
+bool is_sweep_file(const std::string& file);
+
 // Point `p`'s values, "distance_m = 20, action = lie", and the point as messages name it,
 // "distance.yaml, point 3 (distance_m = 20)".
 std::string point_values(const Sweep& sweep, std::size_t p);

@@ -6,6 +6,8 @@
 
 #include <fstream>
 
+#include <nlohmann/json.hpp>
+
 #include "infer/heatmap/heatmaps.hpp"
 #include "infer/io/calibration_file.hpp"
 #include "infer/io/radar_pcd.hpp"
@@ -261,6 +263,44 @@ TEST(Project, RadarFramePointsWithoutCalibrationAndUnwritableOutputsAreRefused) 
                                       quote(tmp / "file" / "gen"));
   EXPECT_EQ(g.exit_code, 2) << g.err;
   EXPECT_THAT(g.err, HasSubstr("cannot create output folder"));
+}
+
+// A sweep file as a scene: one sequence per point, named <sweep>-NN, each equal to the scene
+// it describes (here the base with another seed, which `--seed` also makes), its own frames kept
+// under --frames, and all points in one split group; a `group` tag joins a scene to another's.
+TEST(GenerateSweeps, EachPointIsTheSequenceOfItsSceneAndGroupsShareASplit) {
+  TempDir tmp;
+  write_text(tmp / "yard_seeds.yaml", "version: 1\nbase: " + (kScenes / "yard_demo.yaml").string() +
+                                          "\nframes: 2\nvary:\n  - key: seed\n    values: [5, 6]\n");
+  const CommandResult swept =
+      run_radar4d("generate " + quote(tmp / "yard_seeds.yaml") + " " + quote(kScenes / "tent_dust_stand.yaml") + " " +
+                      quote(kScenes / "tent_dust_stand_clear.yaml") + " --frames 1 --threads 2 --out " + quote(tmp / "swept"),
+                  300);
+  ASSERT_EQ(swept.exit_code, 0) << swept.err;
+  const CommandResult seeded = run_radar4d(
+      "generate " + quote(kScenes / "yard_demo.yaml") + " --seed 6 --frames 2 --threads 2 --out " + quote(tmp / "seeded"), 300);
+  ASSERT_EQ(seeded.exit_code, 0) << seeded.err;
+
+  const fs::path root = tmp / "swept" / "Dataset4d";
+  const auto point = read_tree(root / "yard_seeds-02");
+  const auto expected = read_tree(tmp / "seeded" / "Dataset4d" / "yard_demo");
+  ASSERT_EQ(point.size(), expected.size());
+  for (const auto& [name, bytes] : expected) {
+    if (name.find(".npy") == std::string::npos) continue;  // the arrays; the records name their sequence
+    ASSERT_TRUE(point.count(name)) << name;
+    EXPECT_TRUE(point.at(name) == bytes) << name << " differs from the scene with seed 6";
+  }
+  EXPECT_TRUE(read_tree(root / "yard_seeds-01") != point) << "the two points made the same frames";
+  EXPECT_TRUE(fs::exists(root / "tent_dust_stand" / "elevation_azimuth_processed"));
+
+  const auto splits = nlohmann::json::parse(read_bytes(root / "data_seq_ref.json"));
+  EXPECT_EQ(splits.at("yard_seeds-01").at("split"), splits.at("yard_seeds-02").at("split"));
+  EXPECT_EQ(splits.at("tent_dust_stand").at("split"), splits.at("tent_dust_stand_clear").at("split"));
+  const auto tags = nlohmann::json::parse(read_bytes(root / "seq_tags.json"));
+  EXPECT_EQ(tags.at("yard_seeds-01").at("group"), "yard_seeds");
+  EXPECT_EQ(tags.at("tent_dust_stand_clear").at("group"), "tent_dust_stand");
+  // 2 + 2 frames of the sweep (its own frames: 2 wins over --frames 1), 1 + 1 of the tents.
+  EXPECT_THAT(swept.out, HasSubstr("frames                       6"));
 }
 
 TEST(GenerateInput, BadScenesAndShardsAreRefusedWithNothingWritten) {

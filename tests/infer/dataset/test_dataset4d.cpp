@@ -107,6 +107,30 @@ TEST(Splits, ThreeSequencesGetOneSplitEachAndZeroRatiosGetNone) {
   EXPECT_THROW((void)infer::assign_splits(sequences(3, 10), {0, 0, 0}, 1), std::invalid_argument);
 }
 
+TEST(Splits, SequencesOfOneGroupShareASplitAndUngroupedOnesDealAsBefore) {
+  auto seqs = sequences(30, 100);
+  const auto ungrouped = infer::assign_splits(seqs, {}, 3);
+  // Ten sequences tagged into two groups of five: each group lands in one split, whole.
+  for (int i = 0; i < 10; ++i) seqs[static_cast<std::size_t>(i)].tags["group"] = i < 5 ? "scene_a" : "scene_b";
+  const auto grouped = infer::assign_splits(seqs, {}, 3);
+  for (int i = 1; i < 5; ++i) {
+    EXPECT_EQ(grouped.at("seq_" + std::to_string(i)), grouped.at("seq_0"));
+    EXPECT_EQ(grouped.at("seq_" + std::to_string(i + 5)), grouped.at("seq_5"));
+  }
+  // Groups still fill the splits by frames: the Test share stays within one group's size.
+  double test_frames = 0, total = 0;
+  for (const auto& s : seqs) {
+    total += static_cast<double>(s.frames);
+    if (grouped.at(s.name) == Split::kTest) test_frames += static_cast<double>(s.frames);
+  }
+  EXPECT_NEAR(test_frames / total, 0.272, 5.0 * 101 / total);
+  // A group named like a sequence is that sequence's group: tagging a sequence with its own
+  // name changes nothing.
+  auto self_tagged = sequences(30, 100);
+  for (auto& s : self_tagged) s.tags["group"] = s.name;
+  EXPECT_EQ(infer::assign_splits(self_tagged, {}, 3), ungrouped);
+}
+
 TEST(PersonMask, NearestNeighbourThroughFiveTwelveSquare) {
   // 640×512 → 512×512 → 128×128 with OpenCV's nearest rule (source = floor(dst · src/dst)):
   // column c of the 128 mask reads column floor(floor(c·4)·1.25) of the label image, row r reads
