@@ -28,6 +28,7 @@ else()
     project_command.cpp
     data_paths.cpp
     scenario_run.cpp
+    live_run.cpp
     run_command.cpp
     stress_command.cpp
   )

@@ -149,6 +149,26 @@ infer::DatasetSummary project_recorded_sequences(const RecordedProjectionRequest
 
 namespace radar4d::app {
 
+CheckpointProjection checkpoint_projection(const nlohmann::json& meta, const std::string& checkpoint,
+                                           const std::string& measured_from) {
+  CheckpointProjection settings;
+  if (meta.contains("pcd_stats")) {
+    settings.stats = infer::point_statistics_from_json(meta.at("pcd_stats"), checkpoint);
+    settings.stats_source = "checkpoint " + checkpoint;
+  } else if (!measured_from.empty()) {
+    spdlog::warn("{} records no point statistics: measuring them from {}", checkpoint, measured_from);
+  }
+  if (meta.contains("realization") && meta.at("realization").is_string()) {
+    const std::string name = meta.at("realization").get<std::string>();
+    const auto realization = infer::realization_from_string(name);
+    if (!realization) throw InputError(checkpoint, 0, "unknown realization '" + name + "' in the metadata");
+    settings.realization = *realization;
+  } else {
+    spdlog::warn("{} records no realization: projecting with {}", checkpoint, infer::to_string(settings.realization));
+  }
+  return settings;
+}
+
 infer::DatasetSummary project_for_checkpoint(const CheckpointProjectionRequest& request) {
   const std::string checkpoint = request.checkpoint.string();
   const nlohmann::json& meta = request.checkpoint_meta;
@@ -158,20 +178,10 @@ infer::DatasetSummary project_for_checkpoint(const CheckpointProjectionRequest& 
   projection.command = request.command;
   projection.calibration = request.calibration;
   projection.layout = request.layout;
-  if (meta.contains("pcd_stats")) {
-    projection.stats = infer::point_statistics_from_json(meta.at("pcd_stats"), checkpoint);
-    projection.stats_source = "checkpoint " + checkpoint;
-  } else {
-    spdlog::warn("{} records no point statistics: measuring them from {}", checkpoint, request.input.string());
-  }
-  if (meta.contains("realization") && meta.at("realization").is_string()) {
-    const std::string name = meta.at("realization").get<std::string>();
-    const auto realization = infer::realization_from_string(name);
-    if (!realization) throw InputError(checkpoint, 0, "unknown realization '" + name + "' in the metadata");
-    projection.realization = *realization;
-  } else {
-    spdlog::warn("{} records no realization: projecting with {}", checkpoint, infer::to_string(projection.realization));
-  }
+  const CheckpointProjection settings = checkpoint_projection(meta, checkpoint, request.input.string());
+  projection.stats = settings.stats;
+  projection.stats_source = settings.stats_source;
+  projection.realization = settings.realization;
   projection.ratios = {1.0, 0.0, 0.0};
   return project_recorded_sequences(projection);
 }

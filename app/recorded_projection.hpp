@@ -36,6 +36,18 @@ struct RecordedProjectionRequest {
 // InputError naming the file for bad input, UsageError for an occupied output folder.
 infer::DatasetSummary project_recorded_sequences(const RecordedProjectionRequest& request);
 
+// How a checkpoint's training set was projected, from its metadata: the point statistics
+// (std::nullopt when it records none; a warning says they will be measured from `measured_from`
+// unless that is empty) and the realization (max-power, with a warning, when it records none).
+// InputError naming `checkpoint` for malformed entries.
+struct CheckpointProjection {
+  std::optional<infer::PointStatistics> stats;
+  std::string stats_source;
+  infer::Realization realization = infer::Realization::kMaxPower;
+};
+CheckpointProjection checkpoint_projection(const nlohmann::json& meta, const std::string& checkpoint,
+                                           const std::string& measured_from);
+
 // Recorded input (PCD sequences or `radar4d simulate` output) projected into `out` as the
 // training set of `checkpoint` was: with the point statistics and realization of its metadata
 // (measured from the input, and said, when it records none), one Train split. What `radar4d

@@ -11,8 +11,10 @@
 
 #include "app/commands.hpp"
 #include "app/data_paths.hpp"
+#include "app/live_run.hpp"
 #include "app/run_options.hpp"
 #include "app/scenario_run.hpp"
+#include "core/error.hpp"
 
 namespace radar4d::app {
 namespace {
@@ -25,8 +27,27 @@ struct MainJobOptions {
   std::optional<int> frames;
   std::optional<std::uint64_t> seed;
   std::string checkpoint;  // empty: the shipped model
+  bool live = false;
+  std::optional<double> live_rate_hz;
   infer::RunOptions run;
 };
+
+int run_live(const ScenarioRequest& request, std::optional<double> rate_hz) {
+  const LiveResult result = run_live_scenario({request, rate_hz});
+  const infer::ClassMetrics& person = result.person;
+  char pace[64] = "unpaced";
+  if (result.target_hz > 0) std::snprintf(pace, sizeof pace, "paced at %g Hz", result.target_hz);
+  std::printf("%s on %s, live: %d frames, %.2f Hz achieved (%s), %d late\n", result.model.variant.c_str(),
+              request.scene.filename().string().c_str(), result.frames, result.achieved_hz, pace, result.late_frames);
+  std::printf("%s", latency_table(result).c_str());
+  std::printf("viewer: %d of %d frames shown, %.2f Hz\n", result.shown_frames, result.frames, result.shown_hz);
+  std::printf("person dice %.4f  iou %.4f  precision %.4f  recall %.4f\n", person.dice, person.iou, person.precision,
+              person.recall);
+  std::printf("wrote %s, %s and %s\n", (request.out / "strip.png").string().c_str(),
+              (request.out / "metrics.json").string().c_str(), (request.out / "live.json").string().c_str());
+  std::fflush(stdout);
+  return 0;
+}
 
 int run_main_job(const MainJobOptions& options) {
   ScenarioRequest request;
@@ -36,6 +57,8 @@ int run_main_job(const MainJobOptions& options) {
   request.frames = options.frames;
   request.seed = options.seed;
   request.run = options.run;
+  if (options.live) return run_live(request, options.live_rate_hz);
+  if (options.live_rate_hz) throw UsageError("--live-rate needs --live");
   const ScenarioResult result = run_scenario(request);
 
   const infer::ClassMetrics& person = result.person;
@@ -63,6 +86,10 @@ Command add_run_command(CLI::App& app) {
   cmd->add_option("--seed", options->seed, "Run seed (default: the scene's)");
   cmd->add_option("--checkpoint", options->checkpoint, "Native checkpoint (default: the shipped model, " +
                                                            std::string(kShippedModelName) + ")");
+  cmd->add_flag("--live", options->live,
+                 "Process the frames as a live system, in memory at the scene's frame rate; report the achieved rate "
+                 "and each stage's latency (live.json)");
+  cmd->add_option("--live-rate", options->live_rate_hz, "With --live: the pace in Hz (default: the scene's frame rate; 0: unpaced)");
   add_run_options(*cmd, options->run);
   return [options]() { return run_main_job(*options); };
 }

@@ -31,20 +31,6 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// DIR may be new, empty, or an earlier simulate/run output (it has scene.yaml), whose frames and
-// results are replaced; anything else is refused rather than mixed into.
-void prepare_output_folder(const fs::path& out) {
-  std::error_code ec;
-  if (!fs::exists(out, ec)) return;
-  if (!fs::is_directory(out, ec)) throw UsageError("--out " + out.string() + " exists and is not a folder");
-  const bool empty = fs::is_empty(out, ec);
-  if (empty) return;
-  if (!fs::is_regular_file(out / "scene.yaml", ec)) {
-    throw UsageError("--out " + out.string() + " is not empty and not the output of an earlier radar4d run or simulate");
-  }
-  for (const char* stale : {"frames", "strip.png", "metrics.json"}) fs::remove_all(out / stale, ec);
-}
-
 // The one sequence folder inference wrote (the projected input holds one sequence).
 fs::path prediction_folder(const fs::path& predictions) {
   std::vector<fs::path> folders;
@@ -68,6 +54,20 @@ std::vector<int> spread(const std::vector<int>& frames, int columns) {
 
 }  // namespace
 
+// DIR may be new, empty, or an earlier simulate/run output (it has scene.yaml), whose frames and
+// results are replaced; anything else is refused rather than mixed into.
+void prepare_run_folder(const fs::path& out) {
+  std::error_code ec;
+  if (!fs::exists(out, ec)) return;
+  if (!fs::is_directory(out, ec)) throw UsageError("--out " + out.string() + " exists and is not a folder");
+  const bool empty = fs::is_empty(out, ec);
+  if (empty) return;
+  if (!fs::is_regular_file(out / "scene.yaml", ec)) {
+    throw UsageError("--out " + out.string() + " is not empty and not the output of an earlier radar4d run or simulate");
+  }
+  for (const char* stale : {"frames", "strip.png", "metrics.json", "live.json", "masks"}) fs::remove_all(out / stale, ec);
+}
+
 infer::CheckpointSummary check_scenario_checkpoint(const fs::path& checkpoint, std::optional<int> frames) {
   infer::CheckpointSummary model = infer::network_module().describe_checkpoint(checkpoint);
   if (frames && *frames < model.frames) {
@@ -83,7 +83,7 @@ ScenarioResult run_scenario(const ScenarioRequest& request) {
   const fs::path& out = request.out;
   const fs::path& checkpoint = request.checkpoint;
   result.model = check_scenario_checkpoint(checkpoint, request.frames);
-  prepare_output_folder(out);
+  prepare_run_folder(out);
 
   SimulationRequest simulation;
   simulation.scene = request.scene.string();

@@ -47,6 +47,10 @@ struct ScenarioResult {
 // The checkpoint's summary; UsageError when `frames` is set and below the network's T.
 infer::CheckpointSummary check_scenario_checkpoint(const std::filesystem::path& checkpoint, std::optional<int> frames);
 
+// OUT may be new, empty, or an earlier simulate/run output (it has scene.yaml), whose frames and
+// results are replaced; anything else is refused (UsageError) rather than mixed into.
+void prepare_run_folder(const std::filesystem::path& out);
+
 // InputError / UsageError for a bad scene, checkpoint or output folder, before anything is written.
 ScenarioResult run_scenario(const ScenarioRequest& request);
 

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/live_run.hpp"
 #include "app/run_options.hpp"
 #include "app/scenario_run.hpp"
 #include "core/atomic_file.hpp"
@@ -42,7 +43,14 @@ struct StressOptions {
   std::string checkpoint;
   std::string out = "out/stress";
   std::optional<int> frames;
+  bool live = false;
   infer::RunOptions run;
+};
+
+// A point run with --live: its achieved rate and the 95th percentile of its perception latency.
+struct LivePointFigures {
+  double achieved_hz = 0;
+  double end_to_end_p95_ms = 0;
 };
 
 struct PointResult {
@@ -50,6 +58,7 @@ struct PointResult {
   std::size_t frames = 0;
   infer::ClassMetrics person;
   fs::path folder;
+  std::optional<LivePointFigures> live;
 };
 
 std::string point_name(std::size_t index, std::size_t count) {
@@ -121,8 +130,11 @@ Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& resu
     rule += " --- |";
     html << "<th>" << html_escape(axis.label) << "</th>";
   }
-  md << " frames | dice | iou | precision | recall |\n" << rule << " --- | --- | --- | --- | --- |\n";
-  html << "<th>frames</th><th>dice</th><th>iou</th><th>precision</th><th>recall</th></tr>\n";
+  const bool live = !results.empty() && results.front().live;
+  md << " frames | dice | iou | precision | recall |" << (live ? " achieved Hz | p95 latency ms |" : "") << "\n"
+     << rule << " --- | --- | --- | --- | --- |" << (live ? " --- | --- |" : "") << "\n";
+  html << "<th>frames</th><th>dice</th><th>iou</th><th>precision</th><th>recall</th>"
+       << (live ? "<th>achieved Hz</th><th>p95 latency ms</th>" : "") << "</tr>\n";
   r.json["sweep"] = sweep.file.string();
   r.json["base"] = sweep.base.string();
   r.json["checkpoint"] = checkpoint.string();
@@ -137,9 +149,19 @@ Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& resu
       entry["values"][sweep.axes[a].label] = p.shown[a];
     }
     md << " " << p.frames << " | " << fixed4(p.person.dice) << " | " << fixed4(p.person.iou) << " | "
-       << fixed4(p.person.precision) << " | " << fixed4(p.person.recall) << " |\n";
+       << fixed4(p.person.precision) << " | " << fixed4(p.person.recall) << " |";
     html << "<td>" << p.frames << "</td><td>" << fixed4(p.person.dice) << "</td><td>" << fixed4(p.person.iou) << "</td><td>"
-         << fixed4(p.person.precision) << "</td><td>" << fixed4(p.person.recall) << "</td></tr>\n";
+         << fixed4(p.person.precision) << "</td><td>" << fixed4(p.person.recall) << "</td>";
+    if (p.live) {
+      char figures[64];
+      std::snprintf(figures, sizeof figures, "%.2f | %.1f", p.live->achieved_hz, p.live->end_to_end_p95_ms);
+      md << " " << figures << " |";
+      std::snprintf(figures, sizeof figures, "<td>%.2f</td><td>%.1f</td>", p.live->achieved_hz, p.live->end_to_end_p95_ms);
+      html << figures;
+      entry["live"] = {{"achieved_hz", p.live->achieved_hz}, {"end_to_end_p95_ms", p.live->end_to_end_p95_ms}};
+    }
+    md << "\n";
+    html << "</tr>\n";
     entry["frames"] = p.frames;
     entry["person"] = infer::to_json(p.person);
     entry["folder"] = fs::relative(p.folder, out).string();
@@ -202,9 +224,16 @@ int run_stress(const StressOptions& options) {
     request.frames = frames;
     request.checkpoint = checkpoint;
     request.run = options.run;
-    const ScenarioResult scenario = run_scenario(request);
-    result.frames = scenario.predicted_frames.size();
-    result.person = scenario.person;
+    if (options.live) {
+      const LiveResult scenario = run_live_scenario({request, std::nullopt});
+      result.frames = scenario.predicted_frames.size();
+      result.person = scenario.person;
+      result.live = LivePointFigures{scenario.achieved_hz, scenario.stage("perception").p95_ms};
+    } else {
+      const ScenarioResult scenario = run_scenario(request);
+      result.frames = scenario.predicted_frames.size();
+      result.person = scenario.person;
+    }
     result.folder = request.out;
     results.push_back(std::move(result));
   }
@@ -254,6 +283,8 @@ Command add_stress_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--frames", options->frames, "Frames per point (default: the sweep's, else the base scene's)")
       ->check(CLI::Range(1, 100000));
+  cmd->add_flag("--live", options->live,
+                 "Run each point as radar4d run --live does; the report adds its achieved rate and p95 latency");
   add_run_options(*cmd, options->run);
   return [options]() { return run_stress(*options); };
 }

@@ -45,6 +45,10 @@ class JsonFile {
     }
     if (!root_.is_object()) throw InputError(file_.string(), 0, "expected a JSON object");
   }
+  // Already parsed (a frame made in memory); `name` stands for the file in messages.
+  JsonFile(json root, fs::path name) : file_(std::move(name)), root_(std::move(root)) {
+    if (!root_.is_object()) throw InputError(file_.string(), 0, "expected a JSON object");
+  }
 
   const json& root() const { return root_; }
   const fs::path& file() const { return file_; }
@@ -206,6 +210,27 @@ void require_size(const fs::path& file, int width, int height, const PinholeIntr
                        size_text(k.width_px, k.height_px) + " (the " + camera + " camera)");
 }
 
+// What frame.json says: the rig, the ego pose, the time, the scene and its people.
+void read_frame_metadata(const JsonFile& j, FrameData& data) {
+  data.calibration.thermal = read_camera(j, "thermal");
+  data.calibration.camera = read_camera(j, "camera");
+  if (j.find("calibration.body_from_radar")) data.calibration.body_from_radar = j.transform("calibration.body_from_radar");
+  data.world_from_body = j.transform("ego.world_from_body");
+  if (j.find("time_s")) data.time_s = j.number("time_s");
+  if (const json* scene = j.find("scene")) {
+    if (!scene->is_string()) j.fail("scene", "expected a string");
+    data.scene = scene->get<std::string>();
+  }
+  if (const json* tags = j.find("scene_tags")) {
+    if (!tags->is_object()) j.fail("scene_tags", "expected an object of strings");
+    for (const auto& [key, value] : tags->items()) {
+      if (!value.is_string()) j.fail("scene_tags." + key, "expected a string");
+      data.scene_tags[key] = value.get<std::string>();
+    }
+  }
+  data.people = read_people(j);
+}
+
 fs::path require_file(const fs::path& file) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) throw InputError(file.string(), 0, "missing (radar4d simulate writes it)");
@@ -249,6 +274,19 @@ std::vector<int> frames_in(const fs::path& dir) {
   return out;
 }
 
+FrameData frame_from_memory(const nlohmann::json& frame_json, int frame, Rgb8Image camera, TemperatureImage thermal,
+                            LabelImage labels, std::vector<RadarPoint> radar_points, std::optional<cv::Mat1b> mask_pred) {
+  FrameData data;
+  data.frame = frame;
+  read_frame_metadata(JsonFile(frame_json, "frame " + std::to_string(frame)), data);
+  data.camera = std::move(camera);
+  data.thermal = std::move(thermal);
+  data.labels = std::move(labels);
+  data.radar_points = std::move(radar_points);
+  data.mask_pred = std::move(mask_pred);
+  return data;
+}
+
 FrameData read_frame(const fs::path& dir, int frame) {
   const std::vector<int> frames = frames_in(dir);
   if (!std::binary_search(frames.begin(), frames.end(), frame)) {
@@ -275,26 +313,10 @@ FrameData read_frame(const fs::path& dir, int frame) {
   }
 
   const JsonFile j(require_file(data.folder / "frame.json"));
-  data.calibration.thermal = read_camera(j, "thermal");
-  data.calibration.camera = read_camera(j, "camera");
-  if (j.find("calibration.body_from_radar")) data.calibration.body_from_radar = j.transform("calibration.body_from_radar");
-  data.world_from_body = j.transform("ego.world_from_body");
-  if (j.find("time_s")) data.time_s = j.number("time_s");
-  if (const json* scene = j.find("scene")) {
-    if (!scene->is_string()) j.fail("scene", "expected a string");
-    data.scene = scene->get<std::string>();
-  }
-  if (const json* tags = j.find("scene_tags")) {
-    if (!tags->is_object()) j.fail("scene_tags", "expected an object of strings");
-    for (const auto& [key, value] : tags->items()) {
-      if (!value.is_string()) j.fail("scene_tags." + key, "expected a string");
-      data.scene_tags[key] = value.get<std::string>();
-    }
-  }
+  read_frame_metadata(j, data);
   if (data.scene.empty() || !j.find("scene_tags")) {
     read_scene_yaml(dir / "scene.yaml", data, data.scene.empty(), !j.find("scene_tags"));
   }
-  data.people = read_people(j);
 
   const fs::path camera_png = require_file(data.folder / "camera.png");
   data.camera = infer::read_rgb8_png(camera_png);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
 #include <filesystem>
@@ -75,6 +76,13 @@ std::vector<int> frames_in(const std::filesystem::path& dir);
 // without the calibration, or an image whose size differs from frame.json's intrinsics
 // ("camera.png is 320×256 but frame.json says 640×512").
 FrameData read_frame(const std::filesystem::path& dir, int frame);
+
+// A frame made in memory (radar4d run --live) rather than read from a folder: `frame_json` is
+// what frame.json would hold (app/frame_json.hpp), the rest as read_frame() would read it.
+// InputError for metadata that lacks what rendering needs.
+FrameData frame_from_memory(const nlohmann::json& frame_json, int frame, Rgb8Image camera, TemperatureImage thermal,
+                            LabelImage labels, std::vector<RadarPoint> radar_points,
+                            std::optional<cv::Mat1b> mask_pred);
 
 // "0–9", "0–4, 7, 9–12", "none": how the error messages list the frames a folder has.
 std::string describe_frames(const std::vector<int>& frames);

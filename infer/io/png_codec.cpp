@@ -167,6 +167,13 @@ void write_gray16_png(const fs::path& file, int width_px, int height_px, std::sp
   encode_and_write(file, image, compression_level);
 }
 
+void write_gray8_png(const fs::path& file, int width_px, int height_px, std::span<const std::uint8_t> samples,
+                     int compression_level) {
+  check_size(file, width_px, height_px, samples.size(), 1, "image");
+  const cv::Mat image(height_px, width_px, CV_8UC1, const_cast<std::uint8_t*>(samples.data()));
+  encode_and_write(file, image, compression_level);
+}
+
 Gray16Pixels read_gray16_png(const fs::path& file, std::string_view what) {
   const Expected expected{16, kPngGray, CV_16UC1, "16-bit single-channel", "16-bit single-channel (grayscale)", what};
   const cv::Mat image = read_checked(file, expected);

@@ -52,6 +52,9 @@ void check_png_structure(const std::filesystem::path& file, std::span<const unsi
 // for copying a recorded image as it is; InputError naming the file otherwise.
 std::vector<unsigned char> read_png_file_checked(const std::filesystem::path& file);
 
+// An 8-bit single-channel PNG (e.g. a mask, person 255), as write_gray16_png.
+void write_gray8_png(const std::filesystem::path& file, int width_px, int height_px, std::span<const std::uint8_t> samples,
+                     int compression_level = kPngCompressionDefault);
 // InputError as read_gray16_png's when the file is not an 8-bit single-channel PNG (masks).
 Gray8Pixels read_gray8_png(const std::filesystem::path& file, std::string_view what);
 

@@ -16,6 +16,8 @@
 #include <variant>
 #include <vector>
 
+#include <dlfcn.h>
+
 #include "infer/model/tmva4d.hpp"
 
 #if defined(__GLIBC__)
@@ -432,6 +434,14 @@ int set_inference_threads(int threads) {
   if (threads < 0) throw std::invalid_argument("set_inference_threads: threads must be >= 0");
   if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (at::get_num_threads() != threads) at::set_num_threads(threads);
+  // Debian's LibTorch calls OpenBLAS for some GEMMs, and OpenBLAS (the pthread build) keeps its
+  // own pool, one thread per core, spinning between calls; at::set_num_threads does not reach
+  // it. Sized to the same count when the library is loaded (looked up, not linked: another BLAS
+  // may stand behind LibTorch).
+  using SetBlasThreads = void (*)(int);
+  if (const auto set_blas_threads = reinterpret_cast<SetBlasThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) {
+    set_blas_threads(threads);
+  }
   static std::once_flag interop_once;
   std::call_once(interop_once, [threads] {
     try {

@@ -15,12 +15,15 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace radar4d::infer {
+
+struct HeatmapSet;  // infer/heatmap/heatmaps.hpp
 
 // What a checkpoint holds besides its tensors (infer/model/checkpoint.hpp has the format).
 struct CheckpointSummary {
@@ -140,6 +143,23 @@ struct InferResult {
   double milliseconds_per_frame = 0.0;  // network only
 };
 
+// A checkpoint's network kept loaded to predict frame after frame as frames arrive (`radar4d run
+// --live`). Each frame's five views (network_shape(), the checkpoint's point statistics and
+// realization) go in as they come; once the network's T frames are in, predict() gives the
+// newest frame's mask from it and its T − 1 predecessors, exactly as `infer` does for that frame
+// of a dataset (the same normalisation, network and rule: person where its probability exceeds
+// the background's). Not thread-safe: one thread pushes and predicts.
+class FramePredictor {
+ public:
+  virtual ~FramePredictor() = default;
+  virtual int frames() const = 0;  // T
+  // std::invalid_argument when a view is not its network_shape().
+  virtual void push(const HeatmapSet& views) = 0;
+  virtual bool ready() const = 0;  // T frames pushed
+  // The 128 × 128 mask (row-major, 1 = person) of the newest frame; std::logic_error unless ready().
+  virtual std::vector<std::uint8_t> predict() = 0;
+};
+
 class NetworkModule {
  public:
   virtual ~NetworkModule() = default;
@@ -155,6 +175,11 @@ class NetworkModule {
   virtual TrainResult train(const TrainRequest& request) const = 0;
   virtual EvalResult evaluate(const EvalRequest& request) const = 0;
   virtual InferResult infer(const InferRequest& request) const = 0;
+  // The checkpoint loaded for frame-by-frame prediction on run.device with run.threads. InputError
+  // naming the file for a bad checkpoint, or one that records no normalisation (imported from
+  // PyTorch: `infer` on a dataset takes the dataset's statistics instead).
+  virtual std::unique_ptr<FramePredictor> open_predictor(const std::filesystem::path& checkpoint,
+                                                         const RunOptions& run) const = 0;
 };
 
 // The module file: $RADAR4D_NETWORKS_MODULE when set, else libradar4d_networks.so in the folder

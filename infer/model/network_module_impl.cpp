@@ -26,6 +26,10 @@ class TorchNetworkModule final : public NetworkModule {
   TrainResult train(const TrainRequest& request) const override { return train_tmva4d(request); }
   EvalResult evaluate(const EvalRequest& request) const override { return evaluate_tmva4d(request); }
   InferResult infer(const InferRequest& request) const override { return infer_tmva4d(request); }
+  std::unique_ptr<FramePredictor> open_predictor(const std::filesystem::path& checkpoint,
+                                                 const RunOptions& run) const override {
+    return open_frame_predictor(checkpoint, run);
+  }
 };
 
 }  // namespace

@@ -2,6 +2,9 @@
 
 #include <torch/torch.h>
 
+#include <deque>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -9,12 +12,101 @@
 #include "core/error.hpp"
 #include "infer/dataset/dataset4d.hpp"
 #include "infer/dataset/npy.hpp"
+#include "infer/heatmap/heatmaps.hpp"
 #include "infer/model/checkpoint.hpp"
+#include "infer/model/inference_net.hpp"
 #include "infer/training/batch_tensors.hpp"
 #include "infer/training/samples.hpp"
 #include "infer/training/training_images.hpp"
 
 namespace radar4d::infer {
+namespace {
+
+std::size_t cells(GridShape shape) { return static_cast<std::size_t>(shape.rows) * static_cast<std::size_t>(shape.cols); }
+
+class CheckpointFramePredictor final : public FramePredictor {
+ public:
+  CheckpointFramePredictor(const std::filesystem::path& file, const RunOptions& run)
+      : device_(start_run(run).device), checkpoint_(load_checkpoint(file)) {
+    if (!checkpoint_.meta.contains("normalisation")) {
+      throw InputError(file.string(), 0,
+                       "records no normalisation (imported from PyTorch?): frame-by-frame prediction needs the "
+                       "training set's view statistics; run `radar4d infer` on a dataset instead");
+    }
+    normalisation_ = normalisation_from_json(checkpoint_.meta.at("normalisation"), file.string());
+    frames_ = checkpoint_.net->variant().frames;
+    checkpoint_.net->eval();
+    checkpoint_.net->to(device_);
+    // On the CPU the batch-norm-folded copy, as for_each_prediction uses.
+    if (device_.is_cpu()) folded_.emplace(*checkpoint_.net);
+    for (View view : kViews) {
+      const std::size_t v = static_cast<std::size_t>(view);
+      batch_.shapes[v] = network_shape(view);
+      batch_.views[v].resize(static_cast<std::size_t>(frames_) * cells(batch_.shapes[v]));
+    }
+    batch_.frames = frames_;
+    batch_.samples.resize(1);  // one sample: the newest frame
+  }
+
+  int frames() const override { return frames_; }
+  bool ready() const override { return static_cast<int>(window_.size()) == frames_; }
+
+  void push(const HeatmapSet& views) override {
+    std::array<std::vector<float>, 5> planes;
+    for (View view : kViews) {
+      const std::size_t v = static_cast<std::size_t>(view);
+      const Grid& grid = views[view];
+      const GridShape shape = network_shape(view);
+      if (grid.rows != shape.rows || grid.cols != shape.cols ||
+          grid.values.size() != static_cast<std::size_t>(shape.rows) * static_cast<std::size_t>(shape.cols)) {
+        throw std::invalid_argument("FramePredictor::push: the " + std::string(short_name(view)) +
+                                    " view is not the network's size");
+      }
+      planes[v].resize(grid.values.size());
+      for (std::size_t i = 0; i < grid.values.size(); ++i) planes[v][i] = normalised(grid.values[i], normalisation_.by_view[v]);
+    }
+    if (ready()) window_.pop_front();
+    window_.push_back(std::move(planes));
+  }
+
+  std::vector<std::uint8_t> predict() override {
+    if (!ready()) throw std::logic_error("FramePredictor::predict: fewer than T frames pushed");
+    for (View view : kViews) {
+      const std::size_t v = static_cast<std::size_t>(view);
+      const std::size_t plane = cells(batch_.shapes[v]);
+      for (std::size_t t = 0; t < window_.size(); ++t) {
+        std::copy(window_[t][v].begin(), window_[t][v].end(), batch_.views[v].begin() + static_cast<std::ptrdiff_t>(t * plane));
+      }
+    }
+    torch::NoGradGuard no_grad;
+    const std::array<torch::Tensor, 5> inputs = network_inputs(batch_, device_);
+    const torch::Tensor logits = folded_ ? folded_->forward(inputs[0], inputs[1], inputs[2], inputs[3], inputs[4])
+                                         : forward(checkpoint_.net, inputs).to(torch::kCPU);
+    // The rule infer writes masks by: person where softmax(person) > softmax(background).
+    const torch::Tensor probabilities = torch::softmax(logits, 1).contiguous();
+    const float* background = probabilities.data_ptr<float>();
+    const std::size_t pixels = static_cast<std::size_t>(kMaskSize) * kMaskSize;
+    const float* person = background + pixels;
+    std::vector<std::uint8_t> mask(pixels);
+    for (std::size_t i = 0; i < pixels; ++i) mask[i] = person[i] > background[i];
+    return mask;
+  }
+
+ private:
+  torch::Device device_;
+  LoadedCheckpoint checkpoint_;
+  ViewNormalisation normalisation_;
+  int frames_ = 0;
+  std::optional<Tmva4dInference> folded_;
+  std::deque<std::array<std::vector<float>, 5>> window_;  // oldest first, by View
+  SampleBatch batch_;
+};
+
+}  // namespace
+
+std::unique_ptr<FramePredictor> open_frame_predictor(const std::filesystem::path& checkpoint, const RunOptions& run) {
+  return std::make_unique<CheckpointFramePredictor>(checkpoint, run);
+}
 
 InferResult infer_tmva4d(const InferRequest& request) {
   namespace fs = std::filesystem;

@@ -4,8 +4,15 @@
 // each written to a temporary name and renamed into place. The mask is person exactly where the
 // person probability written is greater than the background's (NumPy's argmax, ties to
 // background). A sample is a frame with its T − 1 predecessors, so the first T − 1 frames of a
-// sequence get no prediction. Annotations are not needed.
+// sequence get no prediction. Annotations are not needed. Everything is staged in
+// OUT/.radar4d-infer-partial/ and moved into place once every prediction is written, so a bad
+// frame part-way leaves no partial output.
+//
+// open_frame_predictor: the same prediction frame by frame from views in memory (FramePredictor).
 #pragma once
+
+#include <filesystem>
+#include <memory>
 
 #include "infer/model/network_module.hpp"
 
@@ -13,5 +20,8 @@ namespace radar4d::infer {
 
 // UsageError and InputError as evaluate_tmva4d's.
 InferResult infer_tmva4d(const InferRequest& request);
+
+// NetworkModule::open_predictor.
+std::unique_ptr<FramePredictor> open_frame_predictor(const std::filesystem::path& checkpoint, const RunOptions& run);
 
 }  // namespace radar4d::infer

@@ -9,6 +9,7 @@
 
 #include <regex>
 
+#include "infer/io/png_codec.hpp"
 #include "tests/support/cli_support.hpp"
 
 namespace radar4d::testing {
@@ -146,6 +147,80 @@ TEST_F(RunCommand, BadInputIsExitCode2AndWritesNothing) {
              "none.yaml");
   EXPECT_FALSE(fs::exists(tmp / "a"));
   EXPECT_FALSE(fs::exists(tmp / "b"));
+}
+
+// --live: the same predictions as the file-based run, frame by frame in memory (masks equal to
+// run's mask_pred.png, the metrics equal), live.json with every stage's latency, a pace that
+// holds (6 frames at 4 Hz cannot finish in under 1.25 s), a viewer that shows or skips each
+// frame, and a stress sweep run live.
+TEST_F(RunCommand, LiveRunPredictsWhatRunPredictsAndReportsEachStage) {
+  TempDir tmp;
+  const fs::path reference = tmp / "run";
+  ASSERT_EQ(run_radar4d(run_args(reference, 6), 300).exit_code, 0);
+  const fs::path out = tmp / "live";
+  const CommandResult live = run_radar4d(run_args(out, 6) + " --live --live-rate 4", 300);
+  ASSERT_EQ(live.exit_code, 0) << live.err;
+  std::printf("%s", live.out.c_str());
+  EXPECT_THAT(live.out, HasSubstr("Hz achieved (paced at 4 Hz)"));
+  EXPECT_THAT(live.out, HasSubstr("person dice "));
+  for (const char* stage : {"simulation", "projection", "inference", "perception", "images", "rendering", "display"}) {
+    EXPECT_THAT(live.out, HasSubstr(stage));
+  }
+  EXPECT_EQ(read_bytes(out / "strip.png").substr(1, 3), "PNG");
+  EXPECT_FALSE(fs::exists(out / "frames")) << "a live run writes no frame folders";
+
+  // T = 3: frames 2-5 predicted, each mask the pixels of the file-based run's.
+  for (int frame = 0; frame < 6; ++frame) {
+    const std::string name = "00000" + std::to_string(frame);
+    ASSERT_EQ(fs::exists(out / "masks" / (name + ".png")), frame >= 2) << name;
+    if (frame < 2) continue;
+    EXPECT_EQ(infer::read_gray8_png(out / "masks" / (name + ".png"), "mask").samples,
+              infer::read_gray8_png(reference / "frames" / name / "mask_pred.png", "mask").samples)
+        << name;
+  }
+  const nlohmann::json metrics = read_json(out / "metrics.json");
+  const nlohmann::json expected = read_json(reference / "metrics.json");
+  EXPECT_EQ(metrics.at("frames"), 4);
+  EXPECT_EQ(metrics.at("person"), expected.at("person"));
+  EXPECT_EQ(metrics.at("background"), expected.at("background"));
+
+  const nlohmann::json report = read_json(out / "live.json");
+  EXPECT_EQ(report.at("frames"), 6);
+  EXPECT_EQ(report.at("target_hz"), 4.0);
+  // Paced at 4 Hz, frame 5 starts 1.25 s after frame 0: the rate cannot exceed 4 Hz by much
+  // (the first frame may finish late, which shortens the span a little).
+  EXPECT_GT(report.at("achieved_hz").get<double>(), 0.0);
+  EXPECT_LT(report.at("achieved_hz").get<double>(), 4.0 * 1.25);
+  EXPECT_GE(report.at("wall_s").get<double>(), 1.25);
+  // The viewer shows the last frame at least, and never more frames than there are.
+  EXPECT_GE(report.at("shown_frames").get<int>(), 1);
+  EXPECT_LE(report.at("shown_frames").get<int>(), 6);
+  EXPECT_EQ(report.at("shown_frames").get<int>() + report.at("skipped_by_viewer").get<int>(), 6);
+  for (const char* stage : {"simulation", "projection", "inference", "perception", "images", "rendering", "display"}) {
+    const nlohmann::json& s = report.at("stages_ms").at(stage);
+    EXPECT_GT(s.at("p50_ms").get<double>(), 0.0) << stage;
+    EXPECT_LE(s.at("p50_ms").get<double>(), s.at("p95_ms").get<double>()) << stage;
+    EXPECT_LE(s.at("p95_ms").get<double>(), s.at("max_ms").get<double>()) << stage;
+  }
+
+  // Unpaced, and --live-rate without --live is refused.
+  EXPECT_EQ(run_radar4d(run_args(tmp / "unpaced", 4) + " --live --live-rate 0", 300).exit_code, 0);
+  EXPECT_THAT(read_text(tmp / "unpaced" / "live.json"), HasSubstr("\"target_hz\": 0.0"));
+  const CommandResult refused = run_radar4d(run_args(tmp / "refused", 4) + " --live-rate 3");
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, HasSubstr("--live-rate"));
+  EXPECT_FALSE(fs::exists(tmp / "refused"));
+
+  // A sweep run live adds each point's achieved rate and p95 latency.
+  const fs::path sweep = tmp / "two_points.yaml";
+  write_text(sweep, "version: 1\nbase: " + kScene.string() +
+                        "\nframes: 3\nvary:\n  - key: people[0].position_m[0]\n    values: [6, 12]\n    label: distance_m\n");
+  const CommandResult stress = run_radar4d("stress " + quote(sweep) + " --live --checkpoint " + quote(checkpoint()) +
+                                               " --threads 2 --out " + quote(tmp / "stress"),
+                                           300);
+  ASSERT_EQ(stress.exit_code, 0) << stress.err;
+  EXPECT_THAT(read_text(tmp / "stress" / "report.md"), HasSubstr("achieved Hz | p95 latency ms"));
+  EXPECT_GT(read_json(tmp / "stress" / "report.json").at("points")[1].at("live").at("achieved_hz").get<double>(), 0.0);
 }
 
 // A two-point distance sweep: the report's table has two rows of fractions, equal to the points'
