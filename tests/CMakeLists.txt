@@ -56,3 +56,10 @@ target_link_libraries(radar4d_header_check PRIVATE radar4d_sim radar4d_infer rad
 # The committed meshes are exactly what the committed generator writes.
 add_test(NAME assets_regenerate_identically
   COMMAND sh -c "out=$(mktemp -d) && $<TARGET_FILE:radar4d_make_assets> \"$out\" >/dev/null && diff -r \"$out/people\" '${RADAR4D_ROOT}/assets/people' && diff -r \"$out/primitives\" '${RADAR4D_ROOT}/assets/primitives' && diff -r \"$out/environments\" '${RADAR4D_ROOT}/assets/environments' && diff -r \"$out/props\" '${RADAR4D_ROOT}/assets/props'; status=$?; rm -rf \"$out\"; exit $status")
+
+# Bad inputs (issue 9): malformed scenes, sweeps, meshes, PCDs, images, .npy files, checkpoints
+# and calibrations each give exit code 2 and one message naming the file, with no crash, hang or
+# partial output (tests/bad-inputs/README.md). /usr/bin/python3 as in RADAR4D_PYTHON above.
+add_test(NAME bad_inputs
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad-inputs/run_bad_inputs.py $<TARGET_FILE:radar4d> ${RADAR4D_ROOT})
+set_tests_properties(bad_inputs PROPERTIES TIMEOUT 300)

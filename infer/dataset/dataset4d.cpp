@@ -481,6 +481,14 @@ Grid read_view(const Dataset4dIndex& dataset, const std::string& sequence, const
                                            std::to_string(expected.cols) + ") for the " + std::string(short_name(view)) +
                                            " view");
   }
+  // A NaN or infinite cell would reach the network as NaN and poison every metric silently.
+  const auto bad = std::find_if(array.values.begin(), array.values.end(), [](double v) { return !std::isfinite(v); });
+  if (bad != array.values.end()) {
+    const auto at = static_cast<std::size_t>(bad - array.values.begin());
+    throw InputError(file.string(), 0, "cell (" + std::to_string(at / static_cast<std::size_t>(expected.cols)) + ", " +
+                                           std::to_string(at % static_cast<std::size_t>(expected.cols)) +
+                                           ") is not a finite number");
+  }
   Grid grid;
   grid.rows = expected.rows;
   grid.cols = expected.cols;
@@ -496,7 +504,17 @@ std::vector<std::uint8_t> read_mask(const Dataset4dIndex& dataset, const std::st
     throw InputError(file.string(), 0, "expected shape (2, 128, 128)");
   }
   std::vector<std::uint8_t> mask(pixels);
-  for (std::size_t i = 0; i < pixels; ++i) mask[i] = array.values[pixels + i] > array.values[i];
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const double background = array.values[i];
+    const double person = array.values[pixels + i];
+    // One-hot, as the spec's annotation is: anything else has no class to score against.
+    if (!((background == 0.0 && person == 1.0) || (background == 1.0 && person == 0.0))) {
+      throw InputError(file.string(), 0, "pixel (" + std::to_string(i / kMaskSize) + ", " + std::to_string(i % kMaskSize) +
+                                             ") is not one-hot (background " + std::to_string(background) + ", person " +
+                                             std::to_string(person) + ")");
+    }
+    mask[i] = person > background;
+  }
   return mask;
 }
 

@@ -120,9 +120,24 @@ InferResult infer_tmva4d(const InferRequest& request) {
       normalisation_for(checkpoint.meta, request.checkpoint.string(), dataset, request.run.notice);
   checkpoint.net->to(device);
 
+  // Predictions go to a staging folder inside OUT and move into place once every one is written,
+  // so a bad frame part-way leaves no partial output (and OUT only if it was there before).
   std::error_code ec;
+  const bool made_out = !fs::exists(request.out, ec);
+  const fs::path staging = request.out / ".radar4d-infer-partial";
+  fs::remove_all(staging, ec);
+  struct StagingCleanup {
+    const fs::path& staging;
+    const fs::path& out;
+    bool made_out;
+    ~StagingCleanup() {
+      std::error_code ignored;
+      fs::remove_all(staging, ignored);
+      if (made_out && fs::is_empty(out, ignored)) fs::remove(out, ignored);
+    }
+  } cleanup{staging, request.out, made_out};
   for (const SampleRef& sample : samples) {
-    fs::create_directories(request.out / sample.sequence, ec);
+    fs::create_directories(staging / sample.sequence, ec);
     if (ec) throw UsageError("cannot create " + (request.out / sample.sequence).string() + ": " + ec.message());
   }
   const std::vector<std::size_t> probability_shape = {2, kMaskSize, kMaskSize};
@@ -140,7 +155,7 @@ InferResult infer_tmva4d(const InferRequest& request) {
           const float* person = background + pixels;
           std::vector<std::uint8_t> mask(pixels);
           for (std::size_t i = 0; i < pixels; ++i) mask[i] = person[i] > background[i];
-          const fs::path stem = request.out / sample.sequence / frame;
+          const fs::path stem = staging / sample.sequence / frame;
           write_npy(fs::path(stem.string() + ".probs.npy"), probability_shape, std::vector<float>(background, person + pixels));
           write_mask_png(fs::path(stem.string() + ".mask.png"), {kMaskSize, kMaskSize}, mask);
         }
@@ -149,6 +164,13 @@ InferResult infer_tmva4d(const InferRequest& request) {
           request.run.progress({static_cast<std::int64_t>(done), static_cast<std::int64_t>(samples.size()), ""});
         }
       });
+  for (const auto& sequence : fs::directory_iterator(staging)) {
+    const fs::path target = request.out / sequence.path().filename();
+    fs::create_directories(target, ec);
+    if (ec) throw UsageError("cannot create " + target.string() + ": " + ec.message());
+    for (const auto& file : fs::directory_iterator(sequence.path())) fs::rename(file.path(), target / file.path().filename());
+  }
+  cleanup.made_out = false;
   InferResult result;
   result.frames = static_cast<std::int64_t>(samples.size());
   result.milliseconds_per_frame = 1000.0 * network_seconds / static_cast<double>(samples.size());

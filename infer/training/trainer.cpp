@@ -304,8 +304,23 @@ TrainResult train_tmva4d(const TrainRequest& request) {
     torch::manual_seed(request.seed);
     net = Tmva4dNet(Tmva4dOptions{variant.name, request.width, 2, request.convlstm_time_padding});
   }
+  const bool made_run_dir = !fs::exists(run_dir, ec);
   fs::create_directories(run_dir, ec);
   if (ec) throw UsageError("cannot create the run folder " + run_dir.string() + ": " + ec.message());
+  // A fresh run that fails before its first checkpoint (a bad frame in the first batches) leaves
+  // nothing behind: its log.csv goes, and the run folder when this run made it.
+  struct FreshRunCleanup {
+    const fs::path& run_dir;
+    const fs::path& log_file;
+    bool made_run_dir;
+    bool armed;
+    ~FreshRunCleanup() {
+      if (!armed) return;
+      std::error_code ignored;
+      fs::remove(log_file, ignored);
+      if (made_run_dir && fs::is_empty(run_dir, ignored)) fs::remove(run_dir, ignored);
+    }
+  } cleanup{run_dir, log_file, made_run_dir, !request.resume};
   net->to(device);
   net->train();
   torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(request.learning_rate));
@@ -350,6 +365,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
     const fs::path temporary = temporary_path_for(optimizer_file);
     archive.save_to(temporary.string());
     commit_temporary(temporary, optimizer_file);
+    cleanup.armed = false;
   };
 
   const auto started = std::chrono::steady_clock::now();

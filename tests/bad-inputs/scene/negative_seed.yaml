@@ -1,0 +1,3 @@
+# seed must be an unsigned integer.
+version: 1
+seed: -1
