@@ -3,13 +3,15 @@
 // report: DIR/report.json, report.md and report.html with the table (person Dice, IoU,
 // precision and recall per point), per axis a PNG plot of Dice, IoU and recall against the
 // swept value (the mean over the other axes' values in a grid), and the strips of the worst
-// points (lowest person Dice) as DIR/worst-<k>.png.
+// points (lowest person Dice) as DIR/worst-<k>.png. On a cluster each job-array task runs one
+// point (--point K) and a last job writes the report from the points' files (--report).
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -44,6 +46,8 @@ struct StressOptions {
   std::string out = "out/stress";
   std::optional<int> frames;
   bool live = false;
+  std::optional<std::size_t> point;  // 1-based: run only this point (a job-array task)
+  bool report_only = false;          // run nothing: report the points already run
   infer::RunOptions run;
 };
 
@@ -66,6 +70,14 @@ std::string point_name(std::size_t index, std::size_t count) {
   char name[32];
   std::snprintf(name, sizeof name, "%0*zu", digits, index);
   return name;
+}
+
+std::string read_text_file(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), 0, "missing or unreadable");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 std::string fixed4(double value) {
@@ -196,45 +208,83 @@ int run_stress(const StressOptions& options) {
   check_scenario_checkpoint(checkpoint, frames);
   // Each point's world is built once before anything runs: meshes and their clips are checked
   // there (an action a mesh lacks), so a bad point fails the sweep before it writes anything.
-  for (std::size_t p = 0; p < sweep.points.size(); ++p) {
+  // A job-array task checks its own point only; --report runs nothing.
+  for (std::size_t p = 0; p < sweep.points.size() && !options.report_only; ++p) {
+    if (options.point && p + 1 != *options.point) continue;
     const sim::Scene scene = sim::load_scene_from_text(sweep.points[p].scene_yaml, sim::point_label(sweep, p),
                                                        sweep.base.parent_path());
     const sim::Simulator check(scene);
   }
   const fs::path out = options.out;
   std::error_code ec;
-  if (fs::exists(out, ec) && !fs::is_empty(out, ec) && !fs::is_regular_file(out / "report.json", ec)) {
+  if (fs::exists(out, ec) && !fs::is_empty(out, ec) && !fs::is_regular_file(out / "report.json", ec) &&
+      !fs::is_directory(out / "points", ec)) {
     throw UsageError("--out " + out.string() + " is not empty and not an earlier radar4d stress output");
   }
-  fs::remove_all(out / "points", ec);  // an earlier report's points
+  if (options.point && options.report_only) throw UsageError("--point and --report: give one (the tasks run points, then one job reports)");
+  if (options.point && (*options.point < 1 || *options.point > sweep.points.size())) {
+    throw UsageError("--point " + std::to_string(*options.point) + ": the sweep has points 1-" +
+                     std::to_string(sweep.points.size()));
+  }
+  // A whole run starts from no points; one point (a job-array task) replaces only its own.
+  if (!options.point && !options.report_only) fs::remove_all(out / "points", ec);
   fs::create_directories(out / "points", ec);
   if (ec) throw UsageError("cannot create output folder " + out.string() + ": " + ec.message());
 
+  if (!options.report_only) {
+    for (std::size_t p = 0; p < sweep.points.size(); ++p) {
+      if (options.point && p + 1 != *options.point) continue;
+      const sim::SweepPoint& point = sweep.points[p];
+      spdlog::info("stress: point {}/{}: {}", p + 1, sweep.points.size(), sim::point_values(sweep, p));
+      ScenarioRequest request;
+      request.scene = sim::point_label(sweep, p);
+      request.scene_text = point.scene_yaml;
+      request.scene_base_dir = sweep.base.parent_path();
+      request.out = out / "points" / point_name(p, sweep.points.size());
+      request.frames = frames;
+      request.checkpoint = checkpoint;
+      request.run = options.run;
+      if (options.live) {
+        (void)run_live_scenario({request, std::nullopt});
+      } else {
+        (void)run_scenario(request);
+      }
+    }
+    if (options.point) {
+      std::printf("point %zu of %zu done: %s\n", *options.point, sweep.points.size(),
+                  (out / "points" / point_name(*options.point - 1, sweep.points.size())).string().c_str());
+      return 0;
+    }
+  }
+
+  // The report from each point's own files, whether this run made them or job-array tasks did.
   std::vector<PointResult> results;
   for (std::size_t p = 0; p < sweep.points.size(); ++p) {
     const sim::SweepPoint& point = sweep.points[p];
     PointResult result;
     for (std::size_t a = 0; a < sweep.axes.size(); ++a) result.shown.push_back(sweep.axes[a].shown[point.value_index[a]]);
-    spdlog::info("stress: point {}/{}: {}", p + 1, sweep.points.size(), sim::point_values(sweep, p));
-    ScenarioRequest request;
-    request.scene = sim::point_label(sweep, p);
-    request.scene_text = point.scene_yaml;
-    request.scene_base_dir = sweep.base.parent_path();
-    request.out = out / "points" / point_name(p, sweep.points.size());
-    request.frames = frames;
-    request.checkpoint = checkpoint;
-    request.run = options.run;
-    if (options.live) {
-      const LiveResult scenario = run_live_scenario({request, std::nullopt});
-      result.frames = scenario.predicted_frames.size();
-      result.person = scenario.person;
-      result.live = LivePointFigures{scenario.achieved_hz, scenario.stage("perception").p95_ms};
-    } else {
-      const ScenarioResult scenario = run_scenario(request);
-      result.frames = scenario.predicted_frames.size();
-      result.person = scenario.person;
+    result.folder = out / "points" / point_name(p, sweep.points.size());
+    const fs::path metrics_file = result.folder / "metrics.json";
+    if (!fs::is_regular_file(metrics_file, ec) || !fs::is_regular_file(result.folder / "strip.png", ec)) {
+      throw UsageError("--report: point " + std::to_string(p + 1) + " (" + sim::point_values(sweep, p) +
+                       ") has not run: no " + metrics_file.string() + "; run it with --point " + std::to_string(p + 1));
     }
-    result.folder = request.out;
+    try {
+      const nlohmann::json metrics = nlohmann::json::parse(read_text_file(metrics_file));
+      const nlohmann::json& person = metrics.at("person");
+      result.frames = metrics.at("frames").get<std::size_t>();
+      result.person.dice = person.at("dice").get<double>();
+      result.person.iou = person.at("iou").get<double>();
+      result.person.precision = person.at("precision").get<double>();
+      result.person.recall = person.at("recall").get<double>();
+      if (fs::is_regular_file(result.folder / "live.json", ec)) {
+        const nlohmann::json live = nlohmann::json::parse(read_text_file(result.folder / "live.json"));
+        result.live = LivePointFigures{live.at("achieved_hz").get<double>(),
+                                       live.at("stages_ms").at("perception").at("p95_ms").get<double>()};
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(metrics_file.string(), 0, std::string("not a radar4d run's metrics: ") + e.what());
+    }
     results.push_back(std::move(result));
   }
 
@@ -285,6 +335,9 @@ Command add_stress_command(CLI::App& app) {
       ->check(CLI::Range(1, 100000));
   cmd->add_flag("--live", options->live,
                  "Run each point as radar4d run --live does; the report adds its achieved rate and p95 latency");
+  cmd->add_option("--point", options->point,
+                  "Run only point K (1-based, e.g. $SLURM_ARRAY_TASK_ID) into OUT/points/; finish with --report");
+  cmd->add_flag("--report", options->report_only, "Run nothing: write the report from the points in OUT/points/");
   add_run_options(*cmd, options->run);
   return [options]() { return run_stress(*options); };
 }

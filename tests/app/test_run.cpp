@@ -259,6 +259,46 @@ TEST_F(RunCommand, ATwoPointSweepWritesAReportWithTwoRows) {
   EXPECT_THAT(read_text(out / "report.html"), HasSubstr("<table>"));
 }
 
+// The job-array form of a sweep: each point run alone (--point K, in any order), then --report,
+// gives the report of the whole run; a report before every point has run, or a point the sweep
+// lacks, is refused.
+TEST_F(RunCommand, PointsRunOneByOneThenReportedEqualTheWholeSweep) {
+  TempDir tmp;
+  const fs::path sweep = tmp / "two_points.yaml";
+  write_text(sweep, "version: 1\nbase: " + kScene.string() +
+                        "\nframes: 3\nvary:\n  - key: people[0].position_m[0]\n    values: [6, 12]\n    label: distance_m\n");
+  const std::string stress = "stress " + quote(sweep) + " --checkpoint " + quote(checkpoint()) + " --threads 2 --out ";
+  ASSERT_EQ(run_radar4d(stress + quote(tmp / "whole"), 300).exit_code, 0);
+
+  const fs::path tasks = tmp / "tasks";
+  const CommandResult second = run_radar4d(stress + quote(tasks) + " --point 2", 300);
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_THAT(second.out, HasSubstr("point 2 of 2 done"));
+  EXPECT_FALSE(fs::exists(tasks / "report.md"));
+  const CommandResult early = run_radar4d(stress + quote(tasks) + " --report");
+  EXPECT_EQ(early.exit_code, 2);
+  EXPECT_THAT(early.err, HasSubstr("point 1 (distance_m = 6) has not run"));
+  const CommandResult beyond = run_radar4d(stress + quote(tasks) + " --point 3");
+  EXPECT_EQ(beyond.exit_code, 2);
+  EXPECT_THAT(beyond.err, HasSubstr("--point 3"));
+  ASSERT_EQ(run_radar4d(stress + quote(tasks) + " --point 1", 300).exit_code, 0);
+  const CommandResult report = run_radar4d(stress + quote(tasks) + " --report", 300);
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+
+  const nlohmann::json whole = read_json(tmp / "whole" / "report.json");
+  const nlohmann::json parts = read_json(tasks / "report.json");
+  ASSERT_EQ(parts.at("points").size(), 2u);
+  for (std::size_t p = 0; p < 2; ++p) {
+    EXPECT_EQ(parts.at("points")[p].at("person"), whole.at("points")[p].at("person")) << p;
+    EXPECT_EQ(parts.at("points")[p].at("values"), whole.at("points")[p].at("values")) << p;
+  }
+  const auto table = [](const std::string& markdown) {
+    return markdown.substr(markdown.find("| distance_m"), markdown.find("\n![") - markdown.find("| distance_m"));
+  };
+  EXPECT_EQ(table(read_text(tasks / "report.md")), table(read_text(tmp / "whole" / "report.md")));
+  EXPECT_TRUE(fs::is_regular_file(tasks / "worst-2.png"));
+}
+
 TEST_F(RunCommand, BadSweepsAreExitCode2NamingTheFileAndLineBeforeAnythingRuns) {
   TempDir tmp;
   auto stress = [&](const std::string& name, const std::string& vary) {
