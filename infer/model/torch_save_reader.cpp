@@ -2,6 +2,8 @@
 
 #include <caffe2/serialize/inline_container.h>
 
+#include <algorithm>
+#include <array>
 #include <bit>
 #include <charconv>
 #include <cstring>
@@ -9,6 +11,7 @@
 #include <map>
 #include <system_error>
 #include <unordered_map>
+#include <vector>
 
 #include "core/error.hpp"
 
@@ -46,6 +49,86 @@ PickleRef dict_get(const PickleValue& dict, std::string_view key) {
 
 namespace {
 
+// CRC-32 (IEEE 802.3, the zip format's). PyTorch builds its zip reader (miniz) with
+// MINIZ_DISABLE_ZIP_READER_CRC32_CHECKS and exports no CRC function, and the infer-only build
+// links nothing but LibTorch, so the 256-entry table is made here, at compile time.
+constexpr std::array<std::uint32_t, 256> kCrcTable = [] {
+  std::array<std::uint32_t, 256> table{};
+  for (std::uint32_t n = 0; n < 256; ++n) {
+    std::uint32_t c = n;
+    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+    table[n] = c;
+  }
+  return table;
+}();
+static_assert(kCrcTable[1] == 0x77073096u);
+
+std::uint32_t crc32_of(const void* data, std::size_t size) {
+  std::uint32_t c = 0xFFFFFFFFu;
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < size; ++i) c = kCrcTable[(c ^ bytes[i]) & 0xFFu] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+std::uint64_t little(const unsigned char* p, int bytes) {
+  std::uint64_t v = 0;
+  for (int i = bytes - 1; i >= 0; --i) v = (v << 8) | p[i];
+  return v;
+}
+
+// Each record's CRC-32 from the zip's central directory, by its name without the archive's top
+// folder ("data.pkl", "data/0"): what PyTorchStreamReader calls the records.
+std::map<std::string, std::uint32_t> record_crcs(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  in.seekg(0, std::ios::end);
+  const auto file_size = static_cast<std::uint64_t>(in.tellg());
+  // The end-of-central-directory record: 22 bytes and a comment of up to 65,535.
+  const std::uint64_t tail_size = std::min<std::uint64_t>(file_size, 22 + 65535 + 20);
+  std::vector<unsigned char> tail(tail_size);
+  in.seekg(static_cast<std::streamoff>(file_size - tail_size));
+  in.read(reinterpret_cast<char*>(tail.data()), static_cast<std::streamsize>(tail_size));
+  if (!in || tail_size < 22) throw PickleError("the zip ends early");
+  std::size_t eocd = tail_size - 22 + 1;
+  do {
+    --eocd;
+    if (little(&tail[eocd], 4) == 0x06054b50u) break;
+  } while (eocd > 0);
+  if (little(&tail[eocd], 4) != 0x06054b50u) throw PickleError("the zip has no end of central directory");
+  std::uint64_t directory_size = little(&tail[eocd + 12], 4);
+  std::uint64_t directory_offset = little(&tail[eocd + 16], 4);
+  if (directory_offset == 0xFFFFFFFFu || directory_size == 0xFFFFFFFFu) {
+    // Zip64: the locator just before the record points at the zip64 end of central directory.
+    if (eocd < 20 || little(&tail[eocd - 20], 4) != 0x07064b50u) throw PickleError("the zip64 locator is missing");
+    const std::uint64_t zip64_offset = little(&tail[eocd - 20 + 8], 8);
+    unsigned char record[56];
+    in.seekg(static_cast<std::streamoff>(zip64_offset));
+    in.read(reinterpret_cast<char*>(record), sizeof record);
+    if (!in || little(record, 4) != 0x06064b50u) throw PickleError("the zip64 end of central directory is missing");
+    directory_size = little(record + 40, 8);
+    directory_offset = little(record + 48, 8);
+  }
+  if (directory_offset > file_size || directory_size > file_size - directory_offset) {
+    throw PickleError("the zip's central directory lies outside the file");
+  }
+  std::vector<unsigned char> directory(directory_size);
+  in.seekg(static_cast<std::streamoff>(directory_offset));
+  in.read(reinterpret_cast<char*>(directory.data()), static_cast<std::streamsize>(directory_size));
+  if (!in) throw PickleError("the zip's central directory is cut short");
+  std::map<std::string, std::uint32_t> crcs;
+  for (std::size_t at = 0; at + 46 <= directory.size();) {
+    if (little(&directory[at], 4) != 0x02014b50u) throw PickleError("the zip's central directory is damaged");
+    const auto crc = static_cast<std::uint32_t>(little(&directory[at + 16], 4));
+    const std::size_t name_length = little(&directory[at + 28], 2);
+    const std::size_t extra_length = little(&directory[at + 30], 2);
+    const std::size_t comment_length = little(&directory[at + 32], 2);
+    if (at + 46 + name_length > directory.size()) throw PickleError("the zip's central directory is damaged");
+    const std::string name(reinterpret_cast<const char*>(&directory[at + 46]), name_length);
+    const std::size_t slash = name.find('/');
+    crcs[slash == std::string::npos ? name : name.substr(slash + 1)] = crc;
+    at += 46 + name_length + extra_length + comment_length;
+  }
+  return crcs;
+}
 
 PickleRef make_value(Kind kind, std::string text = {}) {
   auto value = std::make_shared<PickleValue>();
@@ -84,22 +167,32 @@ static_assert(std::endian::native == std::endian::little, "torch.save's pickles 
 
 class TorchSaveReader {
  public:
-  explicit TorchSaveReader(const std::string& file) : archive_(file) {}
+  explicit TorchSaveReader(const std::string& file) : archive_(file), crcs_(record_crcs(file)) {}
 
   PickleRef read() {
     if (archive_.hasRecord("byteorder")) {
       const auto [data, size] = archive_.getRecord("byteorder");
+      check_crc("byteorder", data.get(), size);
       if (std::string_view(static_cast<const char*>(data.get()), size) != "little") {
         throw PickleError("big-endian files are not supported");
       }
     }
     if (!archive_.hasRecord("data.pkl")) throw PickleError("the zip has no data.pkl record");
     const auto [data, size] = archive_.getRecord("data.pkl");
+    check_crc("data.pkl", data.get(), size);
     pickle_.assign(static_cast<const char*>(data.get()), size);
     return run();
   }
 
  private:
+  void check_crc(const std::string& record, const void* data, std::size_t size) const {
+    const auto it = crcs_.find(record);
+    if (it == crcs_.end()) throw PickleError("record " + record + " is not in the zip's central directory");
+    if (crc32_of(data, size) != it->second) {
+      throw PickleError("record " + record + " is corrupt: its CRC-32 does not match the zip's");
+    }
+  }
+
   std::string_view take(std::size_t n) {
     if (n > pickle_.size() - pos_) throw PickleError("the pickle ends early");
     const std::string_view bytes(pickle_.data() + pos_, n);
@@ -389,6 +482,7 @@ class TorchSaveReader {
       const std::string record = "data/" + key;
       if (!archive_.hasRecord(record)) throw PickleError("the zip has no record " + record);
       const auto [data, bytes] = archive_.getRecord(record);
+      check_crc(record, data.get(), bytes);
       if (static_cast<std::int64_t>(bytes) / element_size != elements ||
           static_cast<std::int64_t>(bytes) % element_size != 0) {
         throw PickleError("record " + record + " holds " + std::to_string(bytes) + " bytes, not " +
@@ -402,6 +496,7 @@ class TorchSaveReader {
   }
 
   caffe2::serialize::PyTorchStreamReader archive_;
+  std::map<std::string, std::uint32_t> crcs_;  // by record name
   std::string pickle_;
   std::size_t pos_ = 0;
   std::vector<PickleRef> stack_;
