@@ -49,6 +49,13 @@ FramePoints read_frame_points(const infer::RecordedFrameFiles& files, std::optio
   return out;
 }
 
+// The thermal image the points are projected into: the calibration's, else the paper's 640 × 512
+// (pre-projected points carry their pixel coordinates).
+infer::ImageSize image_size_of(const std::optional<infer::ThermalCalibration>& calibration) {
+  return calibration ? infer::ImageSize{calibration->intrinsics.width_px, calibration->intrinsics.height_px}
+                     : infer::ImageSize{};
+}
+
 }  // namespace
 
 infer::DatasetSummary project_recorded_sequences(const RecordedProjectionRequest& request) {
@@ -74,11 +81,23 @@ infer::DatasetSummary project_recorded_sequences(const RecordedProjectionRequest
     Progress progress("project: reading", total_frames, "frames");
     std::size_t done = 0;
     for (std::size_t i = 0; i < sequences.size(); ++i) {
+      const infer::ImageSize image = image_size_of(calibrations[i]);
       for (const infer::RecordedFrameFiles& files : sequences[i].frames) {
         const FramePoints points = read_frame_points(files, request.layout, request.rcs, calibrations[i]);
         accumulator.add(points.all);
         if (files.thermal) (void)infer::read_png_file_checked(*files.thermal);
-        if (files.labels) (void)infer::read_person_image(*files.labels);
+        if (files.labels) {
+          // The mask is the label image resized to 128 × 128: one of another size than the image
+          // the points are projected into would put the people somewhere else.
+          const LabelImage labels = infer::read_person_image(*files.labels);
+          if (labels.width_px != image.width_px || labels.height_px != image.height_px) {
+            throw InputError(files.labels->string(), 0,
+                             "is " + std::to_string(labels.width_px) + "x" + std::to_string(labels.height_px) +
+                                 " but the points are projected into a " + std::to_string(image.width_px) + "x" +
+                                 std::to_string(image.height_px) + " thermal image" +
+                                 (calibrations[i] ? " (the calibration's)" : " (the projected layout's)"));
+          }
+        }
         progress.advance(++done);
       }
     }
@@ -112,9 +131,7 @@ infer::DatasetSummary project_recorded_sequences(const RecordedProjectionRequest
     std::size_t done = 0;
     for (std::size_t i = 0; i < sequences.size(); ++i) {
       const infer::RecordedSequence& sequence = sequences[i];
-      const infer::ImageSize image = calibrations[i]
-                                         ? infer::ImageSize{calibrations[i]->intrinsics.width_px, calibrations[i]->intrinsics.height_px}
-                                         : infer::ImageSize{};
+      const infer::ImageSize image = image_size_of(calibrations[i]);
       for (const infer::RecordedFrameFiles& files : sequence.frames) {
         const FramePoints points = read_frame_points(files, request.layout, request.rcs, calibrations[i]);
         infer::DatasetFrame data;

@@ -49,7 +49,25 @@ Eigen::Affine3f to_eigen(const aiMatrix4x4& m) {
   return Eigen::Affine3f(e);
 }
 
+// A binary glTF's 12-byte header gives the file's length; assimp does not check it, so a cut
+// or padded file would load as whatever its chunks happen to hold.
+void check_glb_length(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  unsigned char header[12] = {};
+  in.read(reinterpret_cast<char*>(header), sizeof header);
+  if (!in || std::memcmp(header, "glTF", 4) != 0) return;  // not a GLB: assimp reports what it is
+  const std::uint32_t length = static_cast<std::uint32_t>(header[8]) | static_cast<std::uint32_t>(header[9]) << 8 |
+                               static_cast<std::uint32_t>(header[10]) << 16 | static_cast<std::uint32_t>(header[11]) << 24;
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (!ec && size != length) {
+    fail(file, "cannot read mesh: the GLB header gives a length of " + std::to_string(length) + " bytes, the file has " +
+                   std::to_string(size) + " (cut short or not one GLB)");
+  }
+}
+
 const aiScene* read(Assimp::Importer& importer, const fs::path& file, unsigned flags) {
+  check_glb_length(file);
   // Points and lines carry no surface for the radar: drop them.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = importer.ReadFile(file.string(), flags | aiProcess_Triangulate | aiProcess_SortByPType |

@@ -257,7 +257,11 @@ class SceneParser {
         camera.height_px > kMaxImageSide) {
       doc_.fail(node, path + ": width_px and height_px must lie in [1, " + std::to_string(kMaxImageSide) + "]");
     }
-    if (!(camera.hfov_deg > 0 && camera.hfov_deg < 180)) doc_.fail(node, path + ".hfov_deg: must lie in (0, 180)");
+    if (!(camera.hfov_deg > 0 && camera.hfov_deg < 180)) {
+      // At the value's own line when the scene gives it (the default always lies inside).
+      const YAML::Node hfov = node["hfov_deg"];
+      doc_.fail(hfov ? hfov : node, path + ".hfov_deg: must lie in (0, 180)");
+    }
   }
 
   void parse_sensors(const YAML::Node& node, SensorRig& rig) {

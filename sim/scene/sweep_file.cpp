@@ -92,6 +92,7 @@ struct AxisSpec {
   std::vector<KeySegment> segments;
   std::vector<YAML::Node> values;   // for values
   std::vector<std::size_t> takes;   // for take
+  std::vector<int> value_lines;     // per value, its line in the sweep file
   int line = 0;
 };
 
@@ -176,6 +177,7 @@ Sweep load_sweep(const std::string& file, const SceneLoadOptions& options) {
     if (values) {
       for (const YAML::Node& v : yaml_sequence(doc, *values, where + ".values")) {
         spec.values.push_back(v);
+        spec.value_lines.push_back(v.Mark().line + 1);
         axis.shown.push_back(shown_text(v));
       }
     } else {
@@ -183,6 +185,7 @@ Sweep load_sweep(const std::string& file, const SceneLoadOptions& options) {
         const long long n = yaml_integer(doc, t, where + ".take");
         if (n < 0 || n > 10000) doc.fail(t, where + ".take: must lie in [0, 10000]");
         spec.takes.push_back(static_cast<std::size_t>(n));
+        spec.value_lines.push_back(t.Mark().line + 1);
         axis.shown.push_back(std::to_string(n));
       }
     }
@@ -232,9 +235,22 @@ Sweep load_sweep(const std::string& file, const SceneLoadOptions& options) {
     YAML::Emitter out;
     out << scene;
     point.scene_yaml = std::string(out.c_str()) + "\n";
-    // The point must be a good scene; its errors name the sweep point.
+    // The point must be a good scene. A problem at a swept key is that value's, at its line in
+    // the sweep; any other is the base scene's own (its file and line) when the base alone has
+    // it, else the point's.
     sweep.points.push_back(std::move(point));
-    load_scene_from_text(sweep.points.back().scene_yaml, point_label(sweep, p), sweep.base.parent_path(), options);
+    try {
+      load_scene_from_text(sweep.points.back().scene_yaml, point_label(sweep, p), sweep.base.parent_path(), options);
+    } catch (const InputError& e) {
+      for (std::size_t a = 0; a < specs.size(); ++a) {
+        if (e.detail().rfind(specs[a].key, 0) == 0) {
+          doc.fail(specs[a].value_lines[sweep.points.back().value_index[a]],
+                   "point " + std::to_string(p + 1) + " (" + point_values(sweep, p) + "): " + e.detail());
+        }
+      }
+      (void)load_scene(sweep.base.string(), options);
+      throw;
+    }
   }
   return sweep;
 }
