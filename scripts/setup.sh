@@ -16,7 +16,23 @@ PACKAGES=(
   libcli11-dev libspdlog-dev nlohmann-json3-dev libxtensor-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-torch
+  slurm-wlm munge
 )
+
+# The Slurm integration test (tests/slurm) starts these daemons itself; scripts/slurm submits with
+# the clients.
+SLURM_BINARIES=(slurmctld slurmd munged mungekey munge unmunge sbatch squeue sinfo scontrol scancel)
+
+check_slurm_binaries() {
+  local bin absent=()
+  for bin in "${SLURM_BINARIES[@]}"; do
+    command -v "$bin" >/dev/null 2>&1 || [ -x "/usr/sbin/$bin" ] || [ -x "/usr/bin/$bin" ] || absent+=("$bin")
+  done
+  if [ ${#absent[@]} -ne 0 ]; then
+    echo "setup: slurm-wlm and munge are installed but ${absent[*]} not found" >&2
+    exit 1
+  fi
+}
 
 missing=()
 for pkg in "${PACKAGES[@]}"; do
@@ -27,6 +43,7 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} packages present"
+  check_slurm_binaries
   exit 0
 fi
 
@@ -39,4 +56,5 @@ echo "setup: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+check_slurm_binaries
 echo "setup: done"
