@@ -50,6 +50,7 @@ if(RADAR4D_INFER_ONLY)
   add_subdirectory(core)
   add_subdirectory(infer)
   add_subdirectory(app)
+  include(cmake/install.cmake)
   # The tests and benchmarks need the simulator; the full build runs them.
   return()
 endif()
@@ -72,6 +73,8 @@ add_subdirectory(render)
 add_subdirectory(render/golden)
 add_subdirectory(app)
 add_subdirectory(assets/tools)
+# cmake --install: the binary, the networks module, scenes and assets, and find_package(radar4d).
+include(cmake/install.cmake)
 
 if(RADAR4D_BUILD_TESTS)
   enable_testing()

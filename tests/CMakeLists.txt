@@ -36,6 +36,7 @@ add_subdirectory(app)
 add_subdirectory(render)
 add_subdirectory(render/golden)
 add_subdirectory(golden)
+add_subdirectory(package)
 
 add_test(NAME architecture COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_architecture.sh ${RADAR4D_ROOT})
 

@@ -12,10 +12,17 @@
 namespace radar4d::infer {
 
 std::filesystem::path network_module_path() {
+  namespace fs = std::filesystem;
   if (const char* forced = std::getenv("RADAR4D_NETWORKS_MODULE"); forced != nullptr && *forced != '\0') return forced;
+  constexpr const char* kFile = "libradar4d_networks.so";
   std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return (ec ? std::filesystem::path(".") : exe.parent_path()) / "libradar4d_networks.so";
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path exe_dir = ec ? fs::path(".") : exe.parent_path();
+  const fs::path beside = exe_dir / kFile;  // the build tree
+  if (fs::is_regular_file(beside, ec)) return beside;
+  const fs::path installed = exe_dir.parent_path() / "lib" / "radar4d" / kFile;  // PREFIX/bin/radar4d
+  if (fs::is_regular_file(installed, ec)) return installed;
+  return beside;  // neither exists: dlopen's error names the build-tree location
 }
 
 const NetworkModule& network_module() {

@@ -1,5 +1,5 @@
 // The TMVA4D networks as a module loaded at run time: libradar4d_networks.so, built beside the
-// radar4d binary. LibTorch takes about 1.2 s to initialise its operator registry when a program
+// radar4d binary (installed as PREFIX/lib/radar4d/libradar4d_networks.so). LibTorch takes about 1.2 s to initialise its operator registry when a program
 // starts (measured here on an empty main linked against libtorch_cpu), which every command would
 // otherwise pay, `radar4d --help` included. Commands that need a network call network_module();
 // nothing else loads torch.
@@ -182,8 +182,10 @@ class NetworkModule {
                                                          const RunOptions& run) const = 0;
 };
 
-// The module file: $RADAR4D_NETWORKS_MODULE when set, else libradar4d_networks.so in the folder
-// of the running executable.
+// The module file: $RADAR4D_NETWORKS_MODULE when set, else the first that exists of
+// libradar4d_networks.so in the folder of the running executable (the build tree) and
+// <that folder>/../lib/radar4d/libradar4d_networks.so (an installation: PREFIX/bin/radar4d);
+// the former when neither does.
 std::filesystem::path network_module_path();
 
 // Loads the module on first use (thread-safe) and returns its interface. std::runtime_error

@@ -410,6 +410,13 @@ class SceneParser {
 
 fs::path default_assets_dir() {
   if (const char* env = std::getenv("RADAR4D_ASSETS_DIR"); env && *env) return fs::path(env);
+  // An installation: PREFIX/bin/radar4d beside PREFIX/share/radar4d/assets (none in a build tree).
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    fs::path installed = exe.parent_path().parent_path() / "share" / "radar4d" / "assets";
+    if (fs::is_directory(installed, ec)) return installed;
+  }
   return fs::path(RADAR4D_SOURCE_ASSETS_DIR);
 }
 

@@ -15,7 +15,9 @@ struct SceneLoadOptions {
   std::filesystem::path assets_dir;
 };
 
-// $RADAR4D_ASSETS_DIR when set, else the repository's assets/ folder this build came from.
+// $RADAR4D_ASSETS_DIR when set; else PREFIX/share/radar4d/assets when the running executable is
+// PREFIX/bin/<program> of an installation that has it; else the repository's assets/ folder
+// this build came from.
 std::filesystem::path default_assets_dir();
 
 Scene load_scene(const std::string& file, const SceneLoadOptions& options = {});
