@@ -323,7 +323,11 @@ int generate_dataset(const GenerateRequest& request) {
     {
       std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
       out << plan.dump(2) << "\n";
-      if (!out) throw UsageError("cannot write into output folder " + root.string());
+      out.close();
+      if (!out) {
+        fs::remove(temporary, ec);
+        throw UsageError("cannot write into output folder " + root.string());
+      }
     }
     commit_temporary(temporary, paths.plan_file());
   }

@@ -2,6 +2,8 @@
 // crash or an error never leaves a half-written file under the final name.
 #pragma once
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -27,12 +29,21 @@ inline void commit_temporary(const std::filesystem::path& temporary,
   }
 }
 
+// std::runtime_error naming the target and the system's reason (e.g. "No space left on
+// device") when the bytes cannot all be written; the temporary is removed and the target, if it
+// existed, is left as it was.
 inline void write_file_atomically(const std::filesystem::path& target, std::string_view bytes) {
   const auto temporary = temporary_path_for(target);
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
+  errno = 0;
+  std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+  if (out) out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  // The last buffer reaches the disk at close: a full disk often shows only there.
+  if (out) out.close();
+  if (!out) {
+    const int error = errno;
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw std::runtime_error("cannot write " + target.string() + (error != 0 ? ": " + std::string(std::strerror(error)) : ""));
   }
   commit_temporary(temporary, target);
 }

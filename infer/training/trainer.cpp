@@ -2,9 +2,11 @@
 
 #include <torch/torch.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -410,6 +412,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
     log.push_back(row);
     log_out << csv_line(row) << "\n";
     log_out.flush();
+    if (!log_out) throw std::runtime_error("cannot write " + log_file.string() + ": " + std::strerror(errno));
     if (score) {
       state.last_score = score;
       if (!state.best_mean_dice || score->mean_dice > *state.best_mean_dice) {

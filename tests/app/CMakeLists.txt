@@ -49,3 +49,11 @@ if(RADAR4D_SLOW_TESTS)
                    $<TARGET_FILE:radar4d>)
   set_tests_properties(infer_only_build_full PROPERTIES TIMEOUT 3600 LABELS slow)
 endif()
+
+# Faults (issue 9): SIGKILL and resume, and a full disk injected by an LD_PRELOAD library that
+# fails writes to regular files with ENOSPC after a byte budget (tests/faults/fail_writes.cpp).
+add_library(radar4d_fail_writes SHARED ${CMAKE_CURRENT_SOURCE_DIR}/../faults/fail_writes.cpp)
+target_link_libraries(radar4d_fail_writes PRIVATE ${CMAKE_DL_LIBS})
+radar4d_add_test(test_faults SOURCES ../faults/test_faults.cpp LIBS GTest::gmock LABELS training)
+target_compile_definitions(test_faults PRIVATE RADAR4D_FAIL_WRITES_LIBRARY="$<TARGET_FILE:radar4d_fail_writes>")
+add_dependencies(test_faults radar4d radar4d_fail_writes)
