@@ -59,22 +59,9 @@ for option in ${options[@]+"${options[@]}"}; do
   esac
 done
 
-radar4d=${RADAR4D:-radar4d}
-if ! command -v "$radar4d" >/dev/null 2>&1; then
-  echo "submit_generate: warning: $radar4d is not found here; the compute nodes need it (set RADAR4D)" >&2
-fi
-command -v sbatch >/dev/null 2>&1 || die "sbatch not found: is this a Slurm login node?"
-
-read -r -a common <<<"${RADAR4D_SBATCH_ARGS:-}"
-read -r -a array_only <<<"${RADAR4D_ARRAY_SBATCH_ARGS:-}"
-array="1-$n"
-if [ -n "${RADAR4D_ARRAY_LIMIT:-}" ]; then
-  [[ $RADAR4D_ARRAY_LIMIT =~ ^[1-9][0-9]*$ ]] || die "RADAR4D_ARRAY_LIMIT ($RADAR4D_ARRAY_LIMIT) must be a whole number, 1 or more"
-  array="$array%$RADAR4D_ARRAY_LIMIT"
-fi
-logs=${RADAR4D_SLURM_LOGS:-slurm-logs}
-mkdir -p "$logs"
-logs=$(cd "$logs" && pwd)
+# shellcheck source=submit_common.sh
+source "$here/submit_common.sh"
+prepare_submission submit_generate "$n"
 # The tasks take N from the array (SLURM_ARRAY_TASK_COUNT); a stale RADAR4D_SHARDS must not win.
 unset RADAR4D_SHARDS
 

@@ -49,23 +49,10 @@ for option in ${options[@]+"${options[@]}"}; do
   esac
 done
 
-radar4d=${RADAR4D:-radar4d}
-if ! command -v "$radar4d" >/dev/null 2>&1; then
-  echo "submit_stress: warning: $radar4d is not found here; the compute nodes need it (set RADAR4D)" >&2
-fi
-command -v sbatch >/dev/null 2>&1 || die "sbatch not found: is this a Slurm login node?"
-
-read -r -a common <<<"${RADAR4D_SBATCH_ARGS:-}"
-read -r -a array_only <<<"${RADAR4D_ARRAY_SBATCH_ARGS:-}"
-array="1-$points"
-if [ -n "${RADAR4D_ARRAY_LIMIT:-}" ]; then
-  [[ $RADAR4D_ARRAY_LIMIT =~ ^[1-9][0-9]*$ ]] || die "RADAR4D_ARRAY_LIMIT ($RADAR4D_ARRAY_LIMIT) must be a whole number, 1 or more"
-  array="$array%$RADAR4D_ARRAY_LIMIT"
-fi
+# shellcheck source=submit_common.sh
+source "$here/submit_common.sh"
+prepare_submission submit_stress "$points"
 # The logs stay out of DIR: stress refuses an --out folder that holds anything but its own output.
-logs=${RADAR4D_SLURM_LOGS:-slurm-logs}
-mkdir -p "$logs"
-logs=$(cd "$logs" && pwd)
 
 array_id=$(sbatch --parsable --array="$array" --output="$logs/stress-%A_%a.out" \
   ${common[@]+"${common[@]}"} ${array_only[@]+"${array_only[@]}"} \
