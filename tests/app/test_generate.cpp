@@ -270,11 +270,18 @@ TEST(Project, RadarFramePointsWithoutCalibrationAndUnwritableOutputsAreRefused) 
 // under --frames, and all points in one split group; a `group` tag joins a scene to another's.
 TEST(GenerateSweeps, EachPointIsTheSequenceOfItsSceneAndGroupsShareASplit) {
   TempDir tmp;
+  // A twin that names the scene it copies as its group (meshes resolve from the assets folder,
+  // so the copy may live anywhere).
+  std::string twin = read_bytes(kScenes / "tent_dust_stand_clear.yaml");
+  const std::size_t tags_end = twin.find("}", twin.find("tags: {"));
+  ASSERT_NE(tags_end, std::string::npos);
+  twin.insert(tags_end, ", group: tent_dust_stand");
+  write_text(tmp / "tent_dust_stand_twin.yaml", twin);
   write_text(tmp / "yard_seeds.yaml", "version: 1\nbase: " + (kScenes / "yard_demo.yaml").string() +
                                           "\nframes: 2\nvary:\n  - key: seed\n    values: [5, 6]\n");
   const CommandResult swept =
       run_radar4d("generate " + quote(tmp / "yard_seeds.yaml") + " " + quote(kScenes / "tent_dust_stand.yaml") + " " +
-                      quote(kScenes / "tent_dust_stand_clear.yaml") + " --frames 1 --threads 2 --out " + quote(tmp / "swept"),
+                      quote(tmp / "tent_dust_stand_twin.yaml") + " --frames 1 --threads 2 --out " + quote(tmp / "swept"),
                   300);
   ASSERT_EQ(swept.exit_code, 0) << swept.err;
   const CommandResult seeded = run_radar4d(
@@ -295,10 +302,10 @@ TEST(GenerateSweeps, EachPointIsTheSequenceOfItsSceneAndGroupsShareASplit) {
 
   const auto splits = nlohmann::json::parse(read_bytes(root / "data_seq_ref.json"));
   EXPECT_EQ(splits.at("yard_seeds-01").at("split"), splits.at("yard_seeds-02").at("split"));
-  EXPECT_EQ(splits.at("tent_dust_stand").at("split"), splits.at("tent_dust_stand_clear").at("split"));
+  EXPECT_EQ(splits.at("tent_dust_stand").at("split"), splits.at("tent_dust_stand_twin").at("split"));
   const auto tags = nlohmann::json::parse(read_bytes(root / "seq_tags.json"));
   EXPECT_EQ(tags.at("yard_seeds-01").at("group"), "yard_seeds");
-  EXPECT_EQ(tags.at("tent_dust_stand_clear").at("group"), "tent_dust_stand");
+  EXPECT_EQ(tags.at("tent_dust_stand_twin").at("group"), "tent_dust_stand");
   // 2 + 2 frames of the sweep (its own frames: 2 wins over --frames 1), 1 + 1 of the tents.
   EXPECT_THAT(swept.out, HasSubstr("frames                       6"));
 }
