@@ -276,7 +276,14 @@ TrainResult train_tmva4d(const TrainRequest& request) {
   RunState state;
   std::vector<LogRow> log;
   json resumed_training;
-  if (request.resume) {
+  // A run killed before its first checkpoint leaves only log.csv: there is nothing to continue,
+  // so both a resume and a new start begin again from step 0 (and say so).
+  const bool stopped_before_a_checkpoint = !fs::exists(last_file, ec) && fs::exists(log_file, ec);
+  if (stopped_before_a_checkpoint && request.run.notice) {
+    request.run.notice(run_dir.string() + " holds a run that stopped before its first checkpoint: starting it again");
+  }
+  const bool resuming = request.resume && !stopped_before_a_checkpoint;
+  if (resuming) {
     if (!fs::is_regular_file(last_file, ec)) {
       throw InputError(last_file.string(), 0, "--resume: no such file (nothing to resume in " + run_dir.string() + ")");
     }
@@ -300,7 +307,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
     net = last.net;
     log = read_log(log_file, state.step);
   } else {
-    if (fs::exists(last_file, ec) || fs::exists(log_file, ec)) {
+    if (fs::exists(last_file, ec)) {
       throw UsageError(run_dir.string() + " already holds a training run: pass --resume to continue it, or choose another --out");
     }
     torch::manual_seed(request.seed);
@@ -322,11 +329,11 @@ TrainResult train_tmva4d(const TrainRequest& request) {
       fs::remove(log_file, ignored);
       if (made_run_dir && fs::is_empty(run_dir, ignored)) fs::remove(run_dir, ignored);
     }
-  } cleanup{run_dir, log_file, made_run_dir, !request.resume};
+  } cleanup{run_dir, log_file, made_run_dir, !resuming};
   net->to(device);
   net->train();
   torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(request.learning_rate));
-  if (request.resume) {
+  if (resuming) {
     torch::serialize::InputArchive archive;
     try {
       archive.load_from(optimizer_file.string(), device);
@@ -456,7 +463,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
                     {"steps", state.step},
                     {"steps_per_epoch", steps_per_epoch},
                     {"epochs", (state.step + steps_per_epoch - 1) / steps_per_epoch},
-                    {"resumed_from_step", request.resume ? json(resumed_training.at("step")) : json(nullptr)},
+                    {"resumed_from_step", resuming ? json(resumed_training.at("step")) : json(nullptr)},
                     {"final_train_loss", std::isnan(last_loss) ? json(nullptr) : json(last_loss)},
                     {"best", {{"checkpoint", best_file.string()},
                               {"step", state.best_step},

@@ -2,7 +2,8 @@
 // - generate killed at a random frame and resumed gives the bytes of one uninterrupted run
 //   (tests/app/test_generate.cpp kills it at a fixed one);
 // - train killed at random steps, twice, and resumed each time continues from its last
-//   checkpoint and ends where an uninterrupted run ends (the same log and checkpoint bytes);
+//   checkpoint (or starts again when killed before its first) and ends where an uninterrupted
+//   run ends (the same log and checkpoint bytes);
 // - generate and train on a full disk (an injected ENOSPC after N bytes, tests/faults/
 //   fail_writes.cpp) exit 1 naming the file and the reason, and leave no file that is not whole:
 //   every .npy, .json and checkpoint left loads, and no temporary remains. A generate resumed
@@ -122,7 +123,8 @@ TEST_F(Faults, TrainKilledTwiceAtRandomStepsContinuesFromItsLastCheckpoint) {
   ASSERT_EQ(uninterrupted.exit_code, 0) << uninterrupted.err;
 
   std::mt19937 pick(std::random_device{}());
-  const int first = 2 + static_cast<int>(pick() % 3);   // log.csv lines (header + steps) at the first kill
+  const int first = 2 + static_cast<int>(pick() % 3);   // log.csv lines (header + steps) at the first kill;
+                                                        // 2 kills it before its first checkpoint (step 2)
   const int second = first + 2 + static_cast<int>(pick() % 3);
   std::printf("[ faults ] train killed at log lines %d and %d\n", first, second);
   const fs::path run = tmp / "killed";
@@ -131,9 +133,11 @@ TEST_F(Faults, TrainKilledTwiceAtRandomStepsContinuesFromItsLastCheckpoint) {
   if (fs::exists(run / "last.ckpt")) {
     ASSERT_THAT(kill_when(start + " --resume", lines_of(run / "log.csv"), second).out, HasSubstr("killed"));
   }
-  // With no checkpoint yet, the run starts over (a resume needs one).
-  const CommandResult finished = run_radar4d(train_args(dataset, run) + (fs::exists(run / "last.ckpt") ? " --resume" : ""), 300);
+  // Killed before its first checkpoint, the resumed run starts again from step 0 (and says so).
+  const bool had_checkpoint = fs::exists(run / "last.ckpt");
+  const CommandResult finished = run_radar4d(train_args(dataset, run) + " --resume", 300);
   ASSERT_EQ(finished.exit_code, 0) << finished.err;
+  EXPECT_EQ(finished.err.find("stopped before its first checkpoint") != std::string::npos, !had_checkpoint) << finished.err;
   EXPECT_EQ(read_bytes(run / "log.csv"), read_bytes(whole / "log.csv"));
   EXPECT_TRUE(read_bytes(run / "last.ckpt") == read_bytes(whole / "last.ckpt")) << "last.ckpt differs";
   EXPECT_TRUE(read_bytes(run / "best.ckpt") == read_bytes(whole / "best.ckpt")) << "best.ckpt differs";
