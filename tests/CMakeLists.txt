@@ -67,7 +67,8 @@ set_tests_properties(bad_inputs PROPERTIES TIMEOUT 300)
 
 # Scale-out on Slurm (issue 9): a one-node Slurm cluster started by the test (munged, slurmctld,
 # slurmd in a temporary folder, stopped by pid) runs a 4-shard generate through
-# scripts/slurm/submit_generate.sh; the merged dataset must equal a single-process one. Missing
+# scripts/slurm/submit_generate.sh and a two-point stress sweep through submit_stress.sh; the
+# merged dataset and the report must equal a single process's. Missing
 # Slurm binaries fail it: scripts/setup.sh installs slurm-wlm and munge.
 add_test(NAME slurm_generate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_generate.sh ${CMAKE_BINARY_DIR} ${RADAR4D_ROOT})
 set_tests_properties(slurm_generate PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

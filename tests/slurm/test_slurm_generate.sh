@@ -209,14 +209,17 @@ merge_job=$2
 jobs="$array_job $merge_job"
 say "submitted array job $array_job (4 shards) and merge job $merge_job"
 
-i=0
-while [ -n "$(squeue -h -j "$array_job,$merge_job" -o %i 2>/dev/null)" ]; do
-  kill -0 "$slurmctld_pid" 2>/dev/null || fail "slurmctld exited while the jobs ran"
-  [ "$i" -lt 1800 ] || { squeue; fail "jobs not done after 180 s"; }
-  sleep 0.1
-  i=$((i + 1))
-done
-say "jobs done after $(($(date +%s) - start)) s"
+wait_for_jobs() {  # wait_for_jobs ID,ID: until squeue no longer lists them
+  i=0
+  while [ -n "$(squeue -h -j "$1" -o %i 2>/dev/null)" ]; do
+    kill -0 "$slurmctld_pid" 2>/dev/null || fail "slurmctld exited while the jobs ran"
+    [ "$i" -lt 1800 ] || { squeue; fail "jobs not done after 180 s"; }
+    sleep 0.1
+    i=$((i + 1))
+  done
+  say "jobs done after $(($(date +%s) - start)) s"
+}
+wait_for_jobs "$array_job,$merge_job"
 
 job_states() {  # job_states ID: "JobId State ExitCode" per job (array task)
   scontrol -o show job "$1" 2>/dev/null |
@@ -246,4 +249,41 @@ diff -r "$tmp/slurm/Dataset4d" "$tmp/single/Dataset4d" >"$tmp/diff.txt" 2>&1 ||
   { head -n 20 "$tmp/diff.txt"; fail "the Slurm dataset differs from the single-process one"; }
 files=$(find "$tmp/slurm/Dataset4d" -type f | wc -l)
 say "the merged Dataset4d of 4 Slurm shards equals the single-process one ($files files, diff -r)"
+
+# --- a stress sweep on Slurm: one point per task, then the report ------------------------------
+sweep="$tmp/two_points.yaml"
+printf 'version: 1\nbase: %s\nframes: 6\nvary:\n  - key: people[0].position_m[0]\n    values: [6, 12]\n    label: distance_m\n' \
+  "$source_dir/scenes/tent_dust_stand_clear.yaml" >"$sweep"
+checkpoint="$source_dir/assets/models/default/model.ckpt"
+ids=$(RADAR4D="$radar4d" RADAR4D_SLURM_LOGS="$tmp/logs" \
+  bash "$source_dir/scripts/slurm/submit_stress.sh" 2 "$sweep" "$checkpoint" "$tmp/stress" -- --threads 1) ||
+  fail "submit_stress.sh failed"
+# shellcheck disable=SC2086  # two job ids
+set -- $ids
+[ $# -eq 2 ] || fail "submit_stress.sh printed '$ids', not two job ids"
+stress_job=$1
+report_job=$2
+jobs="$jobs $stress_job $report_job"
+say "submitted stress array job $stress_job (2 points) and report job $report_job"
+wait_for_jobs "$stress_job,$report_job"
+points=$(job_states "$stress_job")
+echo "$points" | sed 's/^/  stress task /'
+report=$(job_states "$report_job")
+echo "  report job ${report:-(not known to slurmctld)}"
+[ "$(echo "$points" | grep -c ' COMPLETED 0:0$')" -eq 2 ] || fail "not both stress points completed with exit code 0"
+case $report in
+  *" COMPLETED 0:0") ;;
+  *) fail "report job $report_job did not complete with exit code 0" ;;
+esac
+"$radar4d" stress "$sweep" --checkpoint "$checkpoint" --threads 1 --out "$tmp/stress-single" >"$tmp/stress-single.log" 2>&1 ||
+  { cat "$tmp/stress-single.log"; fail "single-process radar4d stress failed"; }
+python3 -c '
+import json, sys
+a, b = (json.load(open(f))["points"] for f in sys.argv[1:3])
+assert len(a) == len(b) == 2, (len(a), len(b))
+for p, q in zip(a, b):
+    assert p["values"] == q["values"] and p["person"] == q["person"] and p["frames"] == q["frames"], (p, q)
+' "$tmp/stress/report.json" "$tmp/stress-single/report.json" ||
+  fail "the Slurm stress report differs from the single-process one"
+say "the Slurm stress report (2 point tasks, then --report) equals the single-process one"
 exit 0
