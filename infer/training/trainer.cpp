@@ -34,6 +34,10 @@ using nlohmann::json;
 constexpr const char* kBestCheckpoint = "best.ckpt";
 constexpr const char* kLastCheckpoint = "last.ckpt";
 constexpr const char* kOptimizerState = "last.optimizer.pt";
+// The optimizer state it replaced, kept until the next save: a run killed between saving the two
+// files of a checkpoint finds its last.ckpt's state in one of them.
+constexpr const char* kPreviousOptimizerState = "previous.optimizer.pt";
+constexpr const char* kStagedCheckpoint = ".last.ckpt.next";
 constexpr const char* kLogFile = "log.csv";
 constexpr const char* kCurvesFile = "curves.png";
 constexpr const char* kSummaryFile = "summary.json";
@@ -271,6 +275,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
   const fs::path& run_dir = request.run_dir;
   const fs::path last_file = run_dir / kLastCheckpoint, best_file = run_dir / kBestCheckpoint;
   const fs::path optimizer_file = run_dir / kOptimizerState, log_file = run_dir / kLogFile;
+  const fs::path previous_optimizer_file = run_dir / kPreviousOptimizerState, staged_file = run_dir / kStagedCheckpoint;
   std::error_code ec;
   Tmva4dNet net{nullptr};
   RunState state;
@@ -327,6 +332,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
       if (!armed) return;
       std::error_code ignored;
       fs::remove(log_file, ignored);
+      fs::remove(run_dir / kStagedCheckpoint, ignored);
       if (made_run_dir && fs::is_empty(run_dir, ignored)) fs::remove(run_dir, ignored);
     }
   } cleanup{run_dir, log_file, made_run_dir, !resuming};
@@ -334,16 +340,27 @@ TrainResult train_tmva4d(const TrainRequest& request) {
   net->train();
   torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(request.learning_rate));
   if (resuming) {
-    torch::serialize::InputArchive archive;
-    try {
-      archive.load_from(optimizer_file.string(), device);
-      optimizer.load(archive);
-      torch::Tensor archived_step;
-      archive.read(kArchiveStepKey, archived_step);
-      if (archived_step.item<std::int64_t>() != state.step) throw std::runtime_error("step");
-    } catch (const std::exception&) {
+    // last.ckpt's own step's state: last.optimizer.pt, or previous.optimizer.pt when the run was
+    // killed while saving, after the optimizer state moved in and before the checkpoint did.
+    bool restored = false;
+    for (const fs::path& file : {optimizer_file, previous_optimizer_file}) {
+      try {
+        torch::serialize::InputArchive archive;
+        archive.load_from(file.string(), device);
+        torch::Tensor archived_step;
+        archive.read(kArchiveStepKey, archived_step);
+        if (archived_step.item<std::int64_t>() != state.step) continue;
+        optimizer.load(archive);
+        restored = true;
+        break;
+      } catch (const std::exception&) {
+        continue;
+      }
+    }
+    if (!restored) {
       throw InputError(optimizer_file.string(), 0,
-                       "--resume: missing, unreadable, or not the optimizer state of last.ckpt's step " + std::to_string(state.step));
+                       "--resume: missing, unreadable, or not the optimizer state of last.ckpt's step " +
+                           std::to_string(state.step) + " (nor is " + previous_optimizer_file.filename().string() + ")");
     }
   }
   // The log holds the rows up to the restored step; the run appends to it.
@@ -367,13 +384,19 @@ TrainResult train_tmva4d(const TrainRequest& request) {
     return meta;
   };
   auto save_last = [&]() {
-    save_checkpoint(last_file, net, checkpoint_meta(state.last_score));
+    // Both files complete under other names first; then the optimizer state moves in (the one
+    // it replaces kept as previous.optimizer.pt), then the checkpoint. Killed between any two
+    // steps, last.ckpt's own step's optimizer state is in one of the two files.
+    save_checkpoint(staged_file, net, checkpoint_meta(state.last_score));
     torch::serialize::OutputArchive archive;
     optimizer.save(archive);
     archive.write(kArchiveStepKey, torch::tensor(state.step, torch::kInt64));
     const fs::path temporary = temporary_path_for(optimizer_file);
     archive.save_to(temporary.string());
+    std::error_code ignored;
+    if (fs::exists(optimizer_file, ignored)) fs::rename(optimizer_file, previous_optimizer_file);
     commit_temporary(temporary, optimizer_file);
+    commit_temporary(staged_file, last_file);
     cleanup.armed = false;
   };
 
