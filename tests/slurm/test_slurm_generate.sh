@@ -226,15 +226,21 @@ job_states() {  # job_states ID: "JobId State ExitCode" per job (array task)
     sed -n 's/.*JobId=\([0-9]*\).*ArrayTaskId=\([0-9]*\).*JobState=\([A-Z_]*\).*ExitCode=\([0-9:]*\).*/\1_\2 \3 \4/p;
             /ArrayTaskId/!s/.*JobId=\([0-9]*\).*JobState=\([A-Z_]*\).*ExitCode=\([0-9:]*\).*/\1 \2 \3/p'
 }
-tasks=$(job_states "$array_job")
-echo "$tasks" | sed 's/^/  array task /'
-merge=$(job_states "$merge_job")
-echo "  merge job ${merge:-(not known to slurmctld)}"
-[ "$(echo "$tasks" | grep -c ' COMPLETED 0:0$')" -eq 4 ] || fail "not every one of the 4 shards completed with exit code 0"
-case $merge in
-  *" COMPLETED 0:0") ;;
-  *) fail "merge job $merge_job did not complete with exit code 0" ;;
-esac
+# expect_completed ARRAY_JOB TASKS LAST_JOB WHAT: every task of the array and the job after it
+# COMPLETED with exit code 0.
+expect_completed() {
+  tasks=$(job_states "$1")
+  echo "$tasks" | sed "s/^/  $4 task /"
+  last=$(job_states "$3")
+  echo "  job after it ${last:-(not known to slurmctld)}"
+  [ "$(echo "$tasks" | grep -c ' COMPLETED 0:0$')" -eq "$2" ] ||
+    fail "not every one of the $2 $4 tasks completed with exit code 0"
+  case $last in
+    *" COMPLETED 0:0") ;;
+    *) fail "job $3 (after the $4 tasks) did not complete with exit code 0" ;;
+  esac
+}
+expect_completed "$array_job" 4 "$merge_job" generate
 for k in 1 2 3 4; do
   grep -q "task $k/4 " "$tmp/logs/generate-${array_job}_$k.out" 2>/dev/null || fail "no log of shard $k/4"
 done
@@ -266,15 +272,7 @@ report_job=$2
 jobs="$jobs $stress_job $report_job"
 say "submitted stress array job $stress_job (2 points) and report job $report_job"
 wait_for_jobs "$stress_job,$report_job"
-points=$(job_states "$stress_job")
-echo "$points" | sed 's/^/  stress task /'
-report=$(job_states "$report_job")
-echo "  report job ${report:-(not known to slurmctld)}"
-[ "$(echo "$points" | grep -c ' COMPLETED 0:0$')" -eq 2 ] || fail "not both stress points completed with exit code 0"
-case $report in
-  *" COMPLETED 0:0") ;;
-  *) fail "report job $report_job did not complete with exit code 0" ;;
-esac
+expect_completed "$stress_job" 2 "$report_job" stress
 "$radar4d" stress "$sweep" --checkpoint "$checkpoint" --threads 1 --out "$tmp/stress-single" >"$tmp/stress-single.log" 2>&1 ||
   { cat "$tmp/stress-single.log"; fail "single-process radar4d stress failed"; }
 python3 -c '
