@@ -17,6 +17,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-torch
   slurm-wlm munge
+  clang-14 libclang-rt-14-dev
+  librosbag-dev libsensor-msgs-dev libgeometry-msgs-dev libtf2-msgs-dev libroscpp-dev python3-rosbag
 )
 
 # The Slurm integration test (tests/slurm) starts these daemons itself; scripts/slurm submits with
