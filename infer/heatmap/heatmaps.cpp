@@ -12,6 +12,7 @@
 #endif
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 // TBB is absent from the infer-only build (RADAR4D_INFER_ONLY): there one thread projects.
@@ -142,12 +143,6 @@ struct Binner {
     out = {static_cast<int>(e), static_cast<int>(a), static_cast<int>(r), static_cast<int>(d), value};
     return true;
   }
-
-  // Whether cells_vector (below) applies: both spans are > 0 and every QuotientRounder has its
-  // fast path.
-  bool vectorizable() const {
-    return range_span > 0 && doppler_span > 0 && azimuth.fast && elevation.fast && range.fast && doppler.fast;
-  }
 };
 
 constexpr std::size_t kEaSize = static_cast<std::size_t>(kElevationBins) * kAzimuthBins;
@@ -156,76 +151,54 @@ constexpr std::size_t kEdSize = static_cast<std::size_t>(kElevationBins) * kDopp
 constexpr std::size_t kRaSize = static_cast<std::size_t>(kRangeBins) * kAzimuthBins;
 constexpr std::size_t kDaSize = static_cast<std::size_t>(kDopplerBins) * kAzimuthBins;
 constexpr std::array<std::size_t, 5> kRawSizes = {kEaSize, kErSize, kEdSize, kRaSize, kDaSize};
-// Where each view starts in RawViews::cells, and the extra "trash" cells after the five views
-// that a skipped point's updates go to (so the update loop has no branch; nothing reads them):
-// one for EA, ER and ED, another, a cache line away, for RA and DA, as the two-thread path
-// updates these two groups at the same time.
+// Where each view starts in RawViews::cells (each view row-major), and the extra "trash" cells
+// after the five views that a skipped point's updates go to (so the update loop has no branch;
+// nothing reads them): one per view, a cache line apart, as the two-thread path updates views
+// on both threads at the same time.
 constexpr std::array<std::int32_t, 5> kRawOffsets = {
     0, static_cast<std::int32_t>(kEaSize), static_cast<std::int32_t>(kEaSize + kErSize),
     static_cast<std::int32_t>(kEaSize + kErSize + kEdSize),
     static_cast<std::int32_t>(kEaSize + kErSize + kEdSize + kRaSize)};
 constexpr std::int32_t kTrash = static_cast<std::int32_t>(kEaSize + kErSize + kEdSize + kRaSize + kDaSize);
-constexpr std::array<std::int32_t, 5> kTrashOf = {kTrash, kTrash, kTrash, kTrash + 8, kTrash + 8};
-constexpr std::size_t kCellCount = static_cast<std::size_t>(kTrash) + 16;
-// The views whose columns (azimuth) change size are stored with row pairs interleaved
-// (element (y, x) at ((y / 2) · cols + x) · 2 + y % 2), so the horizontal pass computes two
-// rows per vector operation; ER and ED are row-major.
-constexpr std::array<bool, 5> kInterleaved = {true, false, false, true, true};
-static_assert(kElevationBins % 2 == 0 && kRangeBins % 2 == 0 && kDopplerBins % 2 == 0);
+constexpr std::array<std::int32_t, 5> kTrashOf = {kTrash, kTrash + 8, kTrash + 16, kTrash + 24, kTrash + 32};
+constexpr std::size_t kCellCount = static_cast<std::size_t>(kTrash) + 40;
+// The vector kernel computes cell indices in float: exact below 2^24.
+static_assert(kCellCount < (1u << 24));
 
-inline std::size_t interleaved_index(std::size_t row, std::size_t col, std::size_t cols) {
-  return ((row >> 1) * cols + col) * 2 + (row & 1);
-}
-
-// The five raw views in one block (View order) plus the trash cell, and per-cell counts for the
-// mean.
+// The five raw views in one block (View order) plus the trash cells, and per-cell counts for
+// the mean.
 struct RawViews {
   std::vector<double> cells;
   std::vector<std::uint32_t> counts;
   std::array<double*, 5> view{};
-  std::array<std::uint32_t*, 5> count{};
   bool finite = true;  // every cell is finite (else the resize takes the full exact path)
 
   RawViews() {
     cells.assign(kCellCount, 0.0);
     counts.assign(kCellCount, 0);
-    for (std::size_t i = 0; i < 5; ++i) {
-      view[i] = cells.data() + kRawOffsets[i];
-      count[i] = counts.data() + kRawOffsets[i];
-    }
+    for (std::size_t i = 0; i < 5; ++i) view[i] = cells.data() + kRawOffsets[i];
   }
 
-  // View i as a row-major grid.
+  // View i as a grid.
   void copy_out(std::size_t i, Grid& g) const {
     const GridShape shape = raw_shape(kViews[i]);
     if (g.rows != shape.rows || g.cols != shape.cols || g.values.size() != kRawSizes[i]) g = Grid(shape.rows, shape.cols);
-    if (!kInterleaved[i]) {
-      std::memcpy(g.values.data(), view[i], sizeof(double) * kRawSizes[i]);
-      return;
-    }
-    for (int r = 0; r < shape.rows; ++r)
-      for (int c = 0; c < shape.cols; ++c) g.at(r, c) = view[i][interleaved_index(r, c, shape.cols)];
+    std::memcpy(g.values.data(), view[i], sizeof(double) * kRawSizes[i]);
   }
 
-  // A row-major grid (of raw_shape) into view i.
-  void copy_in(std::size_t i, const Grid& g) {
-    if (!kInterleaved[i]) {
-      std::memcpy(view[i], g.values.data(), sizeof(double) * kRawSizes[i]);
-      return;
-    }
-    for (int r = 0; r < g.rows; ++r)
-      for (int c = 0; c < g.cols; ++c) view[i][interleaved_index(r, c, g.cols)] = g.at(r, c);
-  }
+  // A grid (of raw_shape) into view i.
+  void copy_in(std::size_t i, const Grid& g) { std::memcpy(view[i], g.values.data(), sizeof(double) * kRawSizes[i]); }
 };
 
 // The binning runs in two steps: first every point's five cell indices (into RawViews::cells,
-// kTrash for a skipped point) and its value, vectorized; then the cell updates, in point order
-// per view (so sums add in the spec's order). The split makes the updates a short branch-free
-// loop, and lets the two-thread path share the first step and split the second by views.
+// the view's trash cell for a skipped point) and its value, vectorized; then the cell updates,
+// view by view, in point order (so sums add in the spec's order). The split makes the updates
+// a short branch-free loop, and lets the two-thread path share the first step and split the
+// second by views. One view at a time because its cells then mostly stay in the L1 cache
+// (measured 14 µs for the five views of 5000 points, against 21 µs for all five per point).
 struct PointCells {
   std::array<std::vector<std::int32_t>, 5> index;  // per view
   std::vector<double> value;
-  double largest = 0;  // the largest value of a kept point (for the finiteness test)
 
   void resize(std::size_t n) {
     if (value.size() >= n) return;
@@ -236,11 +209,11 @@ struct PointCells {
 
 // The five cell indices of one point's bins.
 inline void store_cells(const Bins& b, PointCells& pc, std::size_t i) {
-  pc.index[0][i] = kRawOffsets[0] + static_cast<std::int32_t>(interleaved_index(b.e, b.a, kAzimuthBins));
+  pc.index[0][i] = kRawOffsets[0] + b.e * kAzimuthBins + b.a;
   pc.index[1][i] = kRawOffsets[1] + b.e * kRangeBins + b.r;
   pc.index[2][i] = kRawOffsets[2] + b.e * kDopplerBins + b.d;
-  pc.index[3][i] = kRawOffsets[3] + static_cast<std::int32_t>(interleaved_index(b.r, b.a, kAzimuthBins));
-  pc.index[4][i] = kRawOffsets[4] + static_cast<std::int32_t>(interleaved_index(b.d, b.a, kAzimuthBins));
+  pc.index[3][i] = kRawOffsets[3] + b.r * kAzimuthBins + b.a;
+  pc.index[4][i] = kRawOffsets[4] + b.d * kAzimuthBins + b.a;
   pc.value[i] = b.value;
 }
 
@@ -259,135 +232,250 @@ void cells_scalar(const Binner& binner, const ProjectedPoint* p, std::size_t beg
   }
 }
 
-// Binner::bin for W points per step, branch-free (GCC vector types: GCC 12's auto-vectorizer
-// gives up on this loop); possible when Binner::vectorizable(). The same IEEE operations as
-// bin() in every lane (no FMA: the file is compiled with -ffp-contract=off and the AVX2 variant
-// does not enable FMA), so the results do not depend on the vector width. Points near a tie go
-// to bin(). Always inlined, so that it is compiled for the instruction set of its caller
-// (cells_sse2 or cells_avx2 below).
+// The vector kernel bins in single precision and proves, lane by lane, that the result is the
+// bin of the spec's double expression; lanes it cannot prove go to Binner::bin.
+//
+// Per axis, q_f = fl32(fl32(x − min_f) · scale_f) with min_f = fl32(min) and scale_f =
+// fl32(bins / span) (u and v: min = 0, bins 43 and 27, span width − 1 and height − 1), where the
+// spec's value is q_d = fl64(fl64(fl64(x − min) · bins) / span). Both are close to the exact
+// q = (x − min) · bins / span: |q_f − q| ≤ 2^-24 · (|min| · bins / span + 3 |q|) · (1 + 2^-20)
+// (the roundings of min_f, of the difference, of scale_f and of the product), |q_d − q| ≤
+// 3.01 · 2^-53 · |q|. Only |q| ≤ 320 needs an exact bin (beyond it every axis is outside its
+// grid, or clamped, the same way whatever the bin), so with μ, the largest such bound at
+// |q| = 320 over the four axes, |q_f − round(q_f)| ≤ 0.5 − μ implies round(q_d) = round(q_f):
+// q_d lies within μ of q_f, so strictly inside the same integer's half-open interval. The
+// rounding itself is exact: (q + 1.5 · 2^23) − 1.5 · 2^23 is round-half-to-even for |q| < 2^22,
+// and q − round(q) is exact there (Sterbenz); beyond 2^22 the result keeps q's sign and size
+// (far outside the grids), and a lane that looks like a tie there just takes the exact path.
+// NaN fails every comparison below (so the point is skipped, Doppler by an explicit test);
+// ±inf bins like any huge value. When min_f or scale_f would overflow or underflow, or μ is
+// not small (a minimum far from zero next to a short span), the frame takes Binner::bin alone.
+//
+// The value test is exact too: double(x) − value_min ≥ 0 ⇔ double(x) ≥ value_min ⇔ x ≥
+// value_floor, the least float not below value_min. The value itself is computed in double,
+// as in bin().
+struct FloatBinning {
+  float azimuth_scale = 0, elevation_scale = 0, range_scale = 0, doppler_scale = 0;
+  float range_min = 0, doppler_min = 0;
+  float value_floor = 0;
+  float tie_limit = 0;  // a lane with |q − round(q)| above this takes the exact path
+  double value_min = 0;
+  float azimuth_last = 0, elevation_last = 0;  // the last bin of the (extended) camera frame
+  bool usable = false;
+
+  explicit FloatBinning(const Binner& bn) {
+    if (!(bn.range_span > 0 && bn.doppler_span > 0)) return;  // degenerate spans: bin() handles them
+    double mu = 0;
+    bool ok = true;
+    auto axis = [&](double min, double bins, double span, float& min_f, float& scale_f) {
+      const double scale = bins / span;
+      scale_f = static_cast<float>(scale);
+      min_f = static_cast<float>(min);
+      // The scale stays a normal float well above 1e-30, so an overflowed difference (|x −
+      // min_f| ≥ 3.4e38 − 1e30) still means |q| far above 320.
+      ok = ok && std::fabs(min) <= 1e30 && scale >= 1e-30 && scale <= 1e30;
+      const double bound = 0x1p-24 * (std::fabs(min) * scale + 3 * 320.0) * (1 + 0x1p-20) + 3.01 * 0x1p-53 * 320 + 0x1p-100;
+      mu = std::max(mu, bound);
+    };
+    float unused_min = 0;
+    axis(0, kAzimuthBins - 1, bn.width_m1, unused_min, azimuth_scale);
+    axis(0, kElevationBins - 1, bn.height_m1, unused_min, elevation_scale);
+    axis(bn.range_min, kRangeBins - 1, bn.range_span, range_min, range_scale);
+    axis(bn.doppler_min, kDopplerBins - 1, bn.doppler_span, doppler_min, doppler_scale);
+    if (!ok || !(mu <= 0x1p-8)) return;
+    tie_limit = static_cast<float>(0.5 - mu);
+    if (static_cast<double>(tie_limit) > 0.5 - mu) tie_limit = std::nextafter(tie_limit, 0.f);
+    value_min = bn.value_min;
+    value_floor = static_cast<float>(value_min);
+    if (static_cast<double>(value_floor) < value_min)
+      value_floor = std::nextafter(value_floor, std::numeric_limits<float>::infinity());
+    azimuth_last = kAzimuthBins - 1;
+    elevation_last = kElevationBins - 1;
+    usable = true;
+  }
+};
+
 // W lanes of each type (a `using` alias drops a dependent vector_size; a typedef keeps it).
 template <int W>
 struct Lanes {
-  typedef double D __attribute__((vector_size(8 * W)));
-  typedef std::int64_t L __attribute__((vector_size(8 * W)));  // the mask type of a D comparison
   typedef float F __attribute__((vector_size(4 * W)));
-  typedef std::int32_t I __attribute__((vector_size(4 * W)));
+  typedef std::int32_t I __attribute__((vector_size(4 * W)));  // the mask type of an F comparison
+  typedef double D __attribute__((vector_size(8 * W)));
 };
+using F4 = Lanes<4>::F;
+using F8 = Lanes<8>::F;
 
-// (GCC warns, at the end of the file, that 32-byte vector values change the ABI of functions
-// compiled without AVX; these are only ever inlined, so no such call exists.)
+// (GCC warns that 32-byte vector values change the ABI of functions compiled without AVX; the
+// 8-lane helpers are only ever inlined into the AVX2 kernel, so no such call exists.)
 #pragma GCC diagnostic ignored "-Wpsabi"
-template <int W>
-[[gnu::always_inline]] inline void cells_vector(const Binner& bn, const ProjectedPoint* __restrict p,
-                                                std::size_t begin, std::size_t end, PointCells& pc, double& largest) {
-  using D = typename Lanes<W>::D;
-  using L = typename Lanes<W>::L;
+
+// _mm_shuffle_ps(a, b, _MM_SHUFFLE(z, y, x, w)) in every 128-bit lane, as a generic vector
+// operation (GCC emits shufps or vshufps for the instruction set of the function it is inlined
+// into).
+template <int w, int x, int y, int z>
+[[gnu::always_inline]] inline F4 shuffle(F4 a, F4 b) {
+  return __builtin_shufflevector(a, b, w, x, 4 + y, 4 + z);
+}
+template <int w, int x, int y, int z>
+[[gnu::always_inline]] inline F8 shuffle(F8 a, F8 b) {
+  return __builtin_shufflevector(a, b, w, x, 8 + y, 8 + z, 4 + w, 4 + x, 12 + y, 12 + z);
+}
+
+[[gnu::always_inline]] inline F4 load4(const float* p) {
+  F4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+// Floats [k, k + 4) of a block of four points; with eight lanes, the same of the next block of
+// four in the upper half.
+template <class F>
+[[gnu::always_inline]] inline F load_quarter(const float* block, int k);
+template <>
+[[gnu::always_inline]] inline F4 load_quarter<F4>(const float* block, int k) {
+  return load4(block + k);
+}
+template <>
+[[gnu::always_inline]] inline F8 load_quarter<F8>(const float* block, int k) {
+  return __builtin_shufflevector(load4(block + k), load4(block + 24 + k), 0, 1, 2, 3, 4, 5, 6, 7);
+}
+
+// Whether any lane of a mask is set.
+template <class I>
+[[gnu::always_inline]] inline bool any_lane(I mask) {
+  std::uint64_t words[sizeof(I) / 8];
+  std::memcpy(words, &mask, sizeof mask);
+  std::uint64_t any = 0;
+  for (std::uint64_t w : words) any |= w;
+  return any != 0;
+}
+
+static_assert(sizeof(ProjectedPoint) == 6 * sizeof(float) && std::is_standard_layout_v<ProjectedPoint>);
+
+// The fields of W consecutive points, one vector per field: the records of four points are six
+// loads of four floats, transposed with eleven shuffles (GCC's element-by-element gather measured
+// several times slower).
+template <class F>
+struct PointFields {
+  F u, v, range, doppler, value;
+};
+template <class F, bool kRcs>
+[[gnu::always_inline]] inline PointFields<F> load_fields(const ProjectedPoint* p) {
+  const float* const f = &p->u_px;  // u v range power doppler rcs, 24 bytes a point
+  // q0 = u0 v0 r0 P0, q1 = d0 R0 u1 v1, q2 = r1 P1 d1 R1, q3 = u2 v2 r2 P2, q4 = d2 R2 u3 v3,
+  // q5 = r3 P3 d3 R3 (r range, P power, d Doppler, R RCS).
+  const F q0 = load_quarter<F>(f, 0), q1 = load_quarter<F>(f, 4), q2 = load_quarter<F>(f, 8);
+  const F q3 = load_quarter<F>(f, 12), q4 = load_quarter<F>(f, 16), q5 = load_quarter<F>(f, 20);
+  const F uv01 = shuffle<0, 1, 2, 3>(q0, q1), uv23 = shuffle<0, 1, 2, 3>(q3, q4);  // u0 v0 u1 v1
+  const F rp01 = shuffle<2, 3, 0, 1>(q0, q2), rp23 = shuffle<2, 3, 0, 1>(q3, q5);  // r0 P0 r1 P1
+  const F dr01 = shuffle<0, 1, 2, 3>(q1, q2), dr23 = shuffle<0, 1, 2, 3>(q4, q5);  // d0 R0 d1 R1
+  PointFields<F> out;
+  out.u = shuffle<0, 2, 0, 2>(uv01, uv23);
+  out.v = shuffle<1, 3, 1, 3>(uv01, uv23);
+  out.range = shuffle<0, 2, 0, 2>(rp01, rp23);
+  out.doppler = shuffle<0, 2, 0, 2>(dr01, dr23);
+  out.value = kRcs ? shuffle<1, 3, 1, 3>(dr01, dr23) : shuffle<1, 3, 1, 3>(rp01, rp23);
+  return out;
+}
+
+// Points [begin, end) through FloatBinning, W at a time; always inlined, so that it is
+// compiled for the instruction set of its caller (cells_sse2 or cells_avx2 below). Points near
+// a tie and the last < W points go to cells_scalar.
+template <int W, bool kRcs>
+[[gnu::always_inline]] inline void cells_vector(const Binner& bn, const FloatBinning& fb,
+                                                const ProjectedPoint* __restrict p, std::size_t begin,
+                                                std::size_t end, PointCells& pc, double& largest) {
   using F = typename Lanes<W>::F;
   using I = typename Lanes<W>::I;
-  const L sign = L{} | static_cast<std::int64_t>(0x8000000000000000ULL);
-  const D magic = D{} + 6755399441055744.0;  // 1.5 · 2^52
-  const D zero = D{};
-  const double ia = bn.azimuth.inverse, ie = bn.elevation.inverse, ir = bn.range.inverse, id = bn.doppler.inverse;
-  const double range_min = bn.range_min, doppler_min = bn.doppler_min, value_min = bn.value_min;
-  const bool rcs = bn.rcs;
+  using D4 = typename Lanes<4>::D;
+  constexpr float kMagic = 12582912.0f;  // 1.5 · 2^23
+  const F zero = F{};
+  // The constants as locals: the stores below may alias anything, so members of `fb` would be
+  // reloaded after each of them.
+  const F azimuth_scale = zero + fb.azimuth_scale, elevation_scale = zero + fb.elevation_scale;
+  const F range_scale = zero + fb.range_scale, doppler_scale = zero + fb.doppler_scale;
+  const F range_min = zero + fb.range_min, doppler_min = zero + fb.doppler_min;
+  const F value_floor = zero + fb.value_floor, tie_limit = zero + fb.tie_limit;
+  const F azimuth_last = zero + fb.azimuth_last, elevation_last = zero + fb.elevation_last;
+  const I magnitude_bits = I{} + 0x7fffffff;
+  const double value_min = fb.value_min;
   std::int32_t* __restrict const out_ea = pc.index[0].data();
   std::int32_t* __restrict const out_er = pc.index[1].data();
   std::int32_t* __restrict const out_ed = pc.index[2].data();
   std::int32_t* __restrict const out_ra = pc.index[3].data();
   std::int32_t* __restrict const out_da = pc.index[4].data();
   double* __restrict const out_value = pc.value.data();
-  D top = zero;  // lane-wise largest kept value
+  F top = zero - std::numeric_limits<float>::infinity();  // lane-wise largest kept value field
   std::size_t i = begin;
   for (; i + W <= end; i += W) {
-    // (Element by element: an AVX2 gather per field measured twice as slow here.)
-    F fu, fv, fr, fd, fval;
-    for (int k = 0; k < W; ++k) {
-      const ProjectedPoint& q = p[i + k];
-      fu[k] = q.u_px;
-      fv[k] = q.v_px;
-      fr[k] = q.range_m;
-      fd[k] = q.doppler_mps;
-      fval[k] = rcs ? q.rcs_dbsm : q.power_db;
-    }
-    // float → double is exact, as static_cast<double> in bin().
-    const D u = __builtin_convertvector(fu, D), v = __builtin_convertvector(fv, D);
-    const D range_m = __builtin_convertvector(fr, D), doppler_mps = __builtin_convertvector(fd, D);
-    const D value = __builtin_convertvector(fval, D) - value_min;
-    const D qa = (u * static_cast<double>(kAzimuthBins - 1)) * ia;
-    const D qe = (v * static_cast<double>(kElevationBins - 1)) * ie;
-    const D qr = ((range_m - range_min) * static_cast<double>(kRangeBins - 1)) * ir;
-    const D qd = ((doppler_mps - doppler_min) * static_cast<double>(kDopplerBins - 1)) * id;
-    auto fabs_ = [&](D x) __attribute__((always_inline)) { return reinterpret_cast<D>(reinterpret_cast<L>(x) & ~sign); };
-    // round_half_even for |q| < 2^51: q + 1.5 · 2^52 lies in [2^52, 2^53), where the spacing of
-    // doubles is 1. It differs from round_half_even only in giving +0 instead of −0 for
-    // q ∈ [−0.5, −0], which bins, compares and converts the same. For larger |q| the result is
-    // still at least 2^50 in magnitude with q's sign: out of the grids, clamped or skipped, as
-    // below; or near a tie, and then bin() decides.
-    auto nearest = [&](D q) __attribute__((always_inline)) { return (q + magic) - magic; };
-    // Near a tie: |q − n| ≥ 0.5 − 2^-30 (QuotientRounder). Unlike the scalar QuotientRounder,
-    // |q| ≥ 2^20 is not sent to the division: such a point is outside the azimuth and elevation
-    // grids, or clamped (range above, Doppler) or skipped (range below) the same whichever
-    // integer it rounds to. NaN fails every comparison of `keep` below (nd's own test included).
-    auto unsafe = [&](D q, D nq) __attribute__((always_inline)) { return fabs_(q - nq) >= 0.5 - 0x1p-30; };
-    auto pick = [](L mask, D a, D b) __attribute__((always_inline)) {
-      return reinterpret_cast<D>((mask & reinterpret_cast<L>(a)) | (~mask & reinterpret_cast<L>(b)));
+    const PointFields<F> x = load_fields<F, kRcs>(p + i);
+    const F qa = x.u * azimuth_scale;
+    const F qe = x.v * elevation_scale;
+    const F qr = (x.range - range_min) * range_scale;
+    const F qd = (x.doppler - doppler_min) * doppler_scale;
+    auto nearest = [&](F q) __attribute__((always_inline)) { return (q + kMagic) - kMagic; };
+    auto near_tie = [&](F q, F n) __attribute__((always_inline)) {
+      const F distance = reinterpret_cast<F>(reinterpret_cast<I>(q - n) & magnitude_bits);
+      return distance > tie_limit;
     };
-    const D na = nearest(qa), ne = nearest(qe), nr = nearest(qr), nd = nearest(qd);
-    const L exact = unsafe(qa, na) | unsafe(qe, ne) | unsafe(qr, nr) | unsafe(qd, nd);
-    const L keep = (na >= 0.0) & (na <= kAzimuthBins - 1.0) & (ne >= 0.0) & (ne <= kElevationBins - 1.0) &
-                   (nr >= 0.0) & (nd == nd) & (value >= 0.0) & ~exact;
-    const D r = pick(nr > kRangeBins - 1.0, zero + (kRangeBins - 1.0), nr);
-    const D d = pick(nd < 0.0, zero, pick(nd > kDopplerBins - 1.0, zero + (kDopplerBins - 1.0), nd));
-    // Bins of skipped lanes are 0 (in range for the integer conversion), their cells the trash.
-    const I a_i = __builtin_convertvector(pick(keep, na, zero), I);
-    const I e_i = __builtin_convertvector(pick(keep, ne, zero), I);
-    const I r_i = __builtin_convertvector(pick(keep, r, zero), I);
-    const I d_i = __builtin_convertvector(pick(keep, d, zero), I);
-    const I keep_i = __builtin_convertvector(keep, I);  // −1 or 0
-    auto cell = [&](I index, std::size_t view) __attribute__((always_inline)) {
-      return ((index + kRawOffsets[view]) & keep_i) | (kTrashOf[view] & ~keep_i);
+    const F na = nearest(qa), ne = nearest(qe), nr = nearest(qr), nd = nearest(qd);
+    const I exact = near_tie(qa, na) | near_tie(qe, ne) | near_tie(qr, nr) | near_tie(qd, nd);
+    const I keep = (na >= zero) & (na <= azimuth_last) & (ne >= zero) & (ne <= elevation_last) & (nr >= zero) &
+                   (nd == nd) & (x.value >= value_floor) & ~exact;
+    const F r = nr < kRangeBins - 1.0f ? nr : kRangeBins - 1.0f;
+    const F d = nd < zero ? zero : (nd < kDopplerBins - 1.0f ? nd : kDopplerBins - 1.0f);
+    // Cell indices in float (exact: integers below 2^24), the trash cell for a skipped lane.
+    auto cell = [&](F index, std::size_t view) __attribute__((always_inline)) {
+      return __builtin_convertvector(keep ? index + static_cast<float>(kRawOffsets[view])
+                                          : zero + static_cast<float>(kTrashOf[view]), I);
     };
-    auto interleaved = [](I row, I col) __attribute__((always_inline)) {
-      return (((row >> 1) * kAzimuthBins + col) << 1) + (row & 1);
-    };
-    const I c_ea = cell(interleaved(e_i, a_i), 0);
-    const I c_er = cell(e_i * kRangeBins + r_i, 1);
-    const I c_ed = cell(e_i * kDopplerBins + d_i, 2);
-    const I c_ra = cell(interleaved(r_i, a_i), 3);
-    const I c_da = cell(interleaved(d_i, a_i), 4);
+    const I c_ea = cell(ne * static_cast<float>(kAzimuthBins) + na, 0);
+    const I c_er = cell(ne * static_cast<float>(kRangeBins) + r, 1);
+    const I c_ed = cell(ne * static_cast<float>(kDopplerBins) + d, 2);
+    const I c_ra = cell(r * static_cast<float>(kAzimuthBins) + na, 3);
+    const I c_da = cell(d * static_cast<float>(kAzimuthBins) + na, 4);
     std::memcpy(out_ea + i, &c_ea, sizeof c_ea);
     std::memcpy(out_er + i, &c_er, sizeof c_er);
     std::memcpy(out_ed + i, &c_ed, sizeof c_ed);
     std::memcpy(out_ra + i, &c_ra, sizeof c_ra);
     std::memcpy(out_da + i, &c_da, sizeof c_da);
-    std::memcpy(out_value + i, &value, sizeof value);
-    top = pick(keep & (top < value), value, top);
-    bool any_exact = false;
-    for (int k = 0; k < W; ++k) any_exact |= exact[k] != 0;
-    if (__builtin_expect(any_exact, 0)) {
+    // The values in double as bin() computes them, four at a time (vector registers hold four).
+    for (int k = 0; k < W; k += 4) {
+      const F4 quarter = {x.value[k], x.value[k + 1], x.value[k + 2], x.value[k + 3]};
+      const D4 value = __builtin_convertvector(quarter, D4) - value_min;
+      std::memcpy(out_value + i + k, &value, sizeof value);
+    }
+    top = (keep & (top < x.value)) ? x.value : top;
+    if (__builtin_expect(any_lane(exact), 0)) {
       for (int k = 0; k < W; ++k)
         if (exact[k] != 0) cells_scalar(bn, p, i + k, i + k + 1, pc, largest);
     }
   }
-  for (int k = 0; k < W; ++k) largest = largest < top[k] ? top[k] : largest;
+  // The largest kept value: double(x) − value_min is monotone in x.
+  for (int k = 0; k < W; ++k) {
+    const double v = static_cast<double>(top[k]) - value_min;
+    largest = largest < v ? v : largest;
+  }
   cells_scalar(bn, p, i, end, pc, largest);  // the last < W points
 }
 
-// The vector kernel compiled twice: for the baseline x86-64 instruction set (SSE2) and for AVX2,
-// chosen at run time. Both compute the same bits (IEEE add, multiply, compare and conversion,
-// no FMA), so the output does not depend on the machine.
-void cells_sse2(const Binner& bn, const ProjectedPoint* p, std::size_t begin, std::size_t end, PointCells& pc,
-                double& largest) {
-  cells_vector<4>(bn, p, begin, end, pc, largest);
+// The vector kernel compiled twice: for the baseline x86-64 instruction set (SSE2, four lanes)
+// and for AVX2 (eight), chosen at run time. Both compute the same bits (IEEE add, multiply,
+// compare and conversion, no FMA: the file is compiled with -ffp-contract=off and the AVX2
+// variant does not enable FMA), which are those of Binner::bin.
+void cells_sse2(const Binner& bn, const FloatBinning& fb, const ProjectedPoint* p, std::size_t begin, std::size_t end,
+                PointCells& pc, double& largest) {
+  if (bn.rcs) cells_vector<4, true>(bn, fb, p, begin, end, pc, largest);
+  else cells_vector<4, false>(bn, fb, p, begin, end, pc, largest);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define RADAR4D_HEATMAP_AVX2 1
 std::atomic<bool> force_baseline{false};  // use_baseline_kernels_for_testing
 
-__attribute__((target("avx2"))) void cells_avx2(const Binner& bn, const ProjectedPoint* p, std::size_t begin,
-                                                 std::size_t end, PointCells& pc, double& largest) {
-  cells_vector<4>(bn, p, begin, end, pc, largest);
+__attribute__((target("avx2"))) void cells_avx2(const Binner& bn, const FloatBinning& fb, const ProjectedPoint* p,
+                                                 std::size_t begin, std::size_t end, PointCells& pc, double& largest) {
+  if (bn.rcs) cells_vector<8, true>(bn, fb, p, begin, end, pc, largest);
+  else cells_vector<8, false>(bn, fb, p, begin, end, pc, largest);
 }
 
 bool have_avx2() {
@@ -399,48 +487,45 @@ bool have_avx2() {
 // The cells of points [begin, end); `largest` is raised to their largest kept value.
 void compute_cells(const Binner& binner, std::span<const ProjectedPoint> points, std::size_t begin, std::size_t end,
                    PointCells& pc, double& largest) {
-  if (!binner.vectorizable()) return cells_scalar(binner, points.data(), begin, end, pc, largest);
+  const FloatBinning fb(binner);
+  if (!fb.usable) return cells_scalar(binner, points.data(), begin, end, pc, largest);
 #ifdef RADAR4D_HEATMAP_AVX2
-  if (have_avx2()) return cells_avx2(binner, points.data(), begin, end, pc, largest);
+  if (have_avx2()) return cells_avx2(binner, fb, points.data(), begin, end, pc, largest);
 #endif
-  cells_sse2(binner, points.data(), begin, end, pc, largest);
+  cells_sse2(binner, fb, points.data(), begin, end, pc, largest);
 }
 
-// The cell updates of views [first, first + count) for all points, in point order; mode 0 max,
-// 1 sum, 2 sum and count (for the mean).
-template <int kMode, int kFirst, int kCount>
-void update_views(RawViews& raw, const PointCells& pc, std::size_t n) {
+// The cell updates of views [first, first + count) for all points, one view at a time, in
+// point order; mode 0 max, 1 sum, 2 sum and count (for the mean).
+template <int kMode>
+void update_view(RawViews& raw, const PointCells& pc, std::size_t view, std::size_t n) {
   double* __restrict const cells = raw.cells.data();
   std::uint32_t* __restrict const counts = raw.counts.data();
-  const std::int32_t* idx[kCount];
-  for (int k = 0; k < kCount; ++k) idx[k] = pc.index[kFirst + k].data();
-  const double* const value = pc.value.data();
+  const std::int32_t* __restrict const index = pc.index[view].data();
+  const double* __restrict const value = pc.value.data();
   for (std::size_t i = 0; i < n; ++i) {
-    const double v = value[i];
-#pragma GCC unroll 5
-    for (int k = 0; k < kCount; ++k) {
-      double& c = cells[idx[k][i]];
-      if constexpr (kMode == 0) {
-        c = c < v ? v : c;  // the cell is kept when they compare equal, as Python's max does
-      } else {
-        c += v;
-        if constexpr (kMode == 2) ++counts[idx[k][i]];
-      }
+    double& c = cells[index[i]];
+    if constexpr (kMode == 0) {
+      c = c < value[i] ? value[i] : c;  // the cell is kept when they compare equal, as Python's max does
+    } else {
+      c += value[i];
+      if constexpr (kMode == 2) ++counts[index[i]];
     }
   }
 }
 
-template <int kFirst, int kCount>
-void update_views(int mode, RawViews& raw, const PointCells& pc, std::size_t n) {
-  if (mode == 0) update_views<0, kFirst, kCount>(raw, pc, n);
-  else if (mode == 1) update_views<1, kFirst, kCount>(raw, pc, n);
-  else update_views<2, kFirst, kCount>(raw, pc, n);
+void update_views(int mode, RawViews& raw, const PointCells& pc, std::size_t first, std::size_t count, std::size_t n) {
+  for (std::size_t view = first; view < first + count; ++view) {
+    if (mode == 0) update_view<0>(raw, pc, view, n);
+    else if (mode == 1) update_view<1>(raw, pc, view, n);
+    else update_view<2>(raw, pc, view, n);
+  }
 }
 
 // The mean: views [first, first + count) divided by their counts.
 void divide_by_counts(RawViews& raw, int first, int count) {
   const std::size_t begin = static_cast<std::size_t>(kRawOffsets[first]);
-  const std::size_t end = first + count < 5 ? static_cast<std::size_t>(kRawOffsets[first + count]) : kRawSizes[4] + kRawOffsets[4];
+  const std::size_t end = static_cast<std::size_t>(kRawOffsets[first + count - 1]) + kRawSizes[first + count - 1];
   for (std::size_t i = begin; i < end; ++i)
     if (raw.counts[i] != 0) raw.cells[i] /= static_cast<double>(raw.counts[i]);
 }
@@ -469,7 +554,7 @@ void bin_into(std::span<const ProjectedPoint> points, const PointStatistics& sta
   pc.resize(points.size());
   double largest = 0;
   compute_cells(binner, points, 0, points.size(), pc, largest);
-  update_views<0, 5>(mode, raw, pc, points.size());
+  update_views(mode, raw, pc, 0, 5, points.size());
   if (mode == 2) divide_by_counts(raw, 0, 5);
   raw.finite = sums_finite(largest, points.size());
 }
@@ -570,160 +655,117 @@ inline void horizontal_row(const double* __restrict s, double* __restrict d, con
   for (; dx < t.dst; ++dx) d[dx] = s[offset[dx]];
 }
 
-// One output row from two input rows.
+// One output row from two input rows. The first values up to a 32-byte boundary of `d` go one by
+// one, so that the vectorized loop (four doubles per AVX2 store) never splits a cache line: large
+// grids come from malloc's mmap path, 16 bytes past a page boundary, where every other 32-byte
+// store would (measured 30 % slower).
 inline void vertical_row(const double* __restrict s0, const double* __restrict s1, double b0, double b1,
                          double* __restrict d, int cols) {
-  for (int x = 0; x < cols; ++x) d[x] = s0[x] * b0 + s1[x] * b1;
+  int x = 0;
+  for (; x < cols && (reinterpret_cast<std::uintptr_t>(d + x) & 31) != 0; ++x) d[x] = s0[x] * b0 + s1[x] * b1;
+  for (; x < cols; ++x) d[x] = s0[x] * b0 + s1[x] * b1;
 }
 
-// Two rows at once, from row-pair-interleaved input (P[x] = {S[y][x], S[y + 1][x]}), through the
-// horizontal table; the same operations as horizontal_row, in both lanes of a vector.
-using Double2 = double __attribute__((vector_size(16)));
+// The horizontal pass vectorized along a row, for upsampling (44 → 128 reads 11 inputs per 32
+// outputs): where four consecutive outputs read at most four consecutive inputs, those four
+// are one load, and S[s] and S[s + 1] of each output are two permutations of it (AVX2's
+// vpermps, on the doubles' halves); then the same multiply and add per value as
+// horizontal_row. Outputs from 4 · groups on (the copied ones among them) take horizontal_row's
+// arithmetic one by one.
+struct PermutedGroups {
+  int groups = 0;
+  std::vector<int> load_from;             // per group: the first of the four inputs loaded
+  std::vector<std::int32_t> lower, upper;  // per group, 8 float lanes: S[s] and S[s + 1] in the load
+};
 
-inline Double2 load2(const double* p) {
-  Double2 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
+PermutedGroups permuted_groups(const AxisTable& t) {
+  PermutedGroups pg;
+  for (int dx = 0; dx + 3 < t.copy_from && t.src >= 4; dx += 4) {
+    const int from = std::min(t.offset[dx], t.src - 4);
+    bool fits = true;
+    for (int k = 0; k < 4; ++k) fits = fits && t.offset[dx + k] >= from && t.offset[dx + k] + 1 <= from + 3;
+    if (!fits) break;
+    pg.load_from.push_back(from);
+    for (int k = 0; k < 4; ++k) {
+      const int at = t.offset[dx + k] - from;
+      pg.lower.insert(pg.lower.end(), {2 * at, 2 * at + 1});
+      pg.upper.insert(pg.upper.end(), {2 * at + 2, 2 * at + 3});
+    }
+    ++pg.groups;
+  }
+  return pg;
 }
-inline void store2(double* p, Double2 v) { std::memcpy(p, &v, sizeof v); }
 
-void horizontal_row_pairs(const double* __restrict interleaved, int pairs, const AxisTable& t,
-                          double* __restrict out, int out_stride) {
-  const int* const offset = t.offset.data();
-  const double* const w0 = t.w0.data();
-  const double* const w1 = t.w1.data();
-  const int copy_from = t.copy_from, dst = t.dst, src = t.src;
-  int pair = 0;
-  // Two row pairs (four rows) per step share the offset and weight loads.
-  for (; pair + 1 < pairs; pair += 2) {
-    const double* const p = interleaved + static_cast<std::size_t>(pair) * src * 2;
-    const double* const q = p + static_cast<std::size_t>(src) * 2;
-    double* const o0 = out + static_cast<std::size_t>(2 * pair) * out_stride;
-    double* const o1 = o0 + out_stride;
-    double* const o2 = o1 + out_stride;
-    double* const o3 = o2 + out_stride;
-    int dx = 0;
-    for (; dx + 1 < copy_from; dx += 2) {
-      const int s0 = 2 * offset[dx], s1 = 2 * offset[dx + 1];
-      const double a0 = w0[dx], a1 = w1[dx], b0 = w0[dx + 1], b1 = w1[dx + 1];
-      const Double2 pa = load2(p + s0) * a0 + load2(p + s0 + 2) * a1;
-      const Double2 pb = load2(p + s1) * b0 + load2(p + s1 + 2) * b1;
-      const Double2 qa = load2(q + s0) * a0 + load2(q + s0 + 2) * a1;
-      const Double2 qb = load2(q + s1) * b0 + load2(q + s1 + 2) * b1;
-      store2(o0 + dx, Double2{pa[0], pb[0]});
-      store2(o1 + dx, Double2{pa[1], pb[1]});
-      store2(o2 + dx, Double2{qa[0], qb[0]});
-      store2(o3 + dx, Double2{qa[1], qb[1]});
-    }
-    for (; dx < copy_from; ++dx) {
-      const int s0 = 2 * offset[dx];
-      const Double2 pa = load2(p + s0) * w0[dx] + load2(p + s0 + 2) * w1[dx];
-      const Double2 qa = load2(q + s0) * w0[dx] + load2(q + s0 + 2) * w1[dx];
-      o0[dx] = pa[0];
-      o1[dx] = pa[1];
-      o2[dx] = qa[0];
-      o3[dx] = qa[1];
-    }
-    for (; dx < dst; ++dx) {
-      const int s0 = 2 * offset[dx];
-      o0[dx] = p[s0];
-      o1[dx] = p[s0 + 1];
-      o2[dx] = q[s0];
-      o3[dx] = q[s0 + 1];
-    }
-  }
-  for (; pair < pairs; ++pair) {
-    const double* const p = interleaved + static_cast<std::size_t>(pair) * src * 2;
-    double* const o0 = out + static_cast<std::size_t>(2 * pair) * out_stride;
-    double* const o1 = o0 + out_stride;
-    int dx = 0;
-    for (; dx + 1 < copy_from; dx += 2) {
-      const int s0 = offset[dx], s1 = offset[dx + 1];
-      const Double2 a = load2(p + 2 * s0) * w0[dx] + load2(p + 2 * s0 + 2) * w1[dx];
-      const Double2 b = load2(p + 2 * s1) * w0[dx + 1] + load2(p + 2 * s1 + 2) * w1[dx + 1];
-      store2(o0 + dx, Double2{a[0], b[0]});
-      store2(o1 + dx, Double2{a[1], b[1]});
-    }
-    for (; dx < copy_from; ++dx) {
-      const int s0 = offset[dx];
-      const Double2 a = load2(p + 2 * s0) * w0[dx] + load2(p + 2 * s0 + 2) * w1[dx];
-      o0[dx] = a[0];
-      o1[dx] = a[1];
-    }
-    for (; dx < dst; ++dx) {
-      o0[dx] = p[2 * offset[dx]];
-      o1[dx] = p[2 * offset[dx] + 1];
-    }
-  }
+// The outputs [from, dst) of one row, as horizontal_row computes them.
+inline void horizontal_row_tail(const double* __restrict s, double* __restrict d, const AxisTable& t, int from) {
+  int dx = from;
+  for (; dx < t.copy_from; ++dx) d[dx] = s[t.offset[dx]] * t.w0[dx] + s[t.offset[dx] + 1] * t.w1[dx];
+  for (; dx < t.dst; ++dx) d[dx] = s[t.offset[dx]];
 }
 
 #ifdef RADAR4D_HEATMAP_AVX2
-// horizontal_row_pairs for AVX2, four rows (two pairs) per step: each vector holds the four rows
-// at one source column, S[s]·w0 + S[s+1]·w1 gives the four rows at one destination column (the
-// same multiply and add per value as the scalar pass), and a 4 × 4 transpose turns four such
-// columns into four row stores. Columns from copy_from on and any odd last pair take
-// horizontal_row_pairs.
-__attribute__((target("avx2"))) void horizontal_row_pairs_avx2(const double* __restrict interleaved, int pairs,
-                                                                const AxisTable& t, double* __restrict out,
-                                                                int out_stride) {
-  const int* const offset = t.offset.data();
-  const double* const w0 = t.w0.data();
-  const double* const w1 = t.w1.data();
-  const int copy_from = t.copy_from, dst = t.dst, src = t.src;
-  const int vector_end = copy_from & ~3;
-  int pair = 0;
-  for (; pair + 1 < pairs; pair += 2) {
-    const double* const p = interleaved + static_cast<std::size_t>(pair) * src * 2;
-    const double* const q = p + static_cast<std::size_t>(src) * 2;
-    double* const o0 = out + static_cast<std::size_t>(2 * pair) * out_stride;
-    double* const o1 = o0 + out_stride;
-    double* const o2 = o1 + out_stride;
-    double* const o3 = o2 + out_stride;
-    // The four rows at dx (a macro: a lambda would not be compiled for AVX2).
-#define RADAR4D_COLUMN(dx)                                                                             \
-  _mm256_add_pd(_mm256_mul_pd(_mm256_loadu2_m128d(q + 2 * offset[dx], p + 2 * offset[dx]), _mm256_set1_pd(w0[dx])), \
-                _mm256_mul_pd(_mm256_loadu2_m128d(q + 2 * offset[dx] + 2, p + 2 * offset[dx] + 2),         \
-                              _mm256_set1_pd(w1[dx])))
-    int dx = 0;
-    for (; dx < vector_end; dx += 4) {
-      const __m256d r0 = RADAR4D_COLUMN(dx), r1 = RADAR4D_COLUMN(dx + 1);
-      const __m256d r2 = RADAR4D_COLUMN(dx + 2), r3 = RADAR4D_COLUMN(dx + 3);
-      const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-      const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-      _mm256_storeu_pd(o0 + dx, _mm256_permute2f128_pd(t0, t2, 0x20));
-      _mm256_storeu_pd(o1 + dx, _mm256_permute2f128_pd(t1, t3, 0x20));
-      _mm256_storeu_pd(o2 + dx, _mm256_permute2f128_pd(t0, t2, 0x31));
-      _mm256_storeu_pd(o3 + dx, _mm256_permute2f128_pd(t1, t3, 0x31));
+// `rows` rows of `src` (t.src wide) through the table into `dst` (t.dst wide), two rows per
+// step so that they share the loads of the permutations and weights.
+__attribute__((target("avx2"))) void horizontal_rows_avx2(const double* __restrict src, int rows, const AxisTable& t,
+                                                           const PermutedGroups& pg, double* __restrict dst) {
+  // The tables as local pointers: the vector stores may alias anything, so members would be
+  // reloaded after every store.
+  const int groups = pg.groups;
+  const int* __restrict const load_from = pg.load_from.data();
+  const std::int32_t* __restrict const lower = pg.lower.data();
+  const std::int32_t* __restrict const upper = pg.upper.data();
+  const double* __restrict const w0 = t.w0.data();
+  const double* __restrict const w1 = t.w1.data();
+  const std::size_t sw = static_cast<std::size_t>(t.src), dw = static_cast<std::size_t>(t.dst);
+  // One output group of row s into d. A row not 32-byte aligned is stored in 16-byte halves, so
+  // that no store splits a cache line (see vertical_row).
+  bool halves = false;
+  auto group = [&](const double* s, double* d, int g, __m256i lo, __m256i up, __m256d a, __m256d b)
+      __attribute__((always_inline, target("avx2"))) {
+    const __m256 in = _mm256_castpd_ps(_mm256_loadu_pd(s + load_from[g]));
+    const __m256d x0 = _mm256_castps_pd(_mm256_permutevar8x32_ps(in, lo));
+    const __m256d x1 = _mm256_castps_pd(_mm256_permutevar8x32_ps(in, up));
+    const __m256d out = _mm256_add_pd(_mm256_mul_pd(x0, a), _mm256_mul_pd(x1, b));
+    if (halves) {
+      _mm_storeu_pd(d + 4 * g, _mm256_castpd256_pd128(out));
+      _mm_storeu_pd(d + 4 * g + 2, _mm256_extractf128_pd(out, 1));
+    } else {
+      _mm256_storeu_pd(d + 4 * g, out);
     }
-    for (; dx < copy_from; ++dx) {
-      alignas(32) double r[4];
-      _mm256_store_pd(r, RADAR4D_COLUMN(dx));
-      o0[dx] = r[0];
-      o1[dx] = r[1];
-      o2[dx] = r[2];
-      o3[dx] = r[3];
+  };
+  int y = 0;
+  for (; y + 1 < rows; y += 2) {  // two rows per step share the loads of the tables
+    const double* const s0 = src + y * sw;
+    double* const d0 = dst + y * dw;
+    halves = (reinterpret_cast<std::uintptr_t>(d0) & 31) != 0 || (dw & 3) != 0;
+    for (int g = 0; g < groups; ++g) {
+      const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(lower + 8 * g));
+      const __m256i up = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(upper + 8 * g));
+      const __m256d a = _mm256_loadu_pd(w0 + 4 * g), b = _mm256_loadu_pd(w1 + 4 * g);
+      group(s0, d0, g, lo, up, a, b);
+      group(s0 + sw, d0 + dw, g, lo, up, a, b);
     }
-    for (; dx < dst; ++dx) {
-      const int s0 = 2 * offset[dx];
-      o0[dx] = p[s0];
-      o1[dx] = p[s0 + 1];
-      o2[dx] = q[s0];
-      o3[dx] = q[s0 + 1];
-    }
+    horizontal_row_tail(s0, d0, t, 4 * groups);
+    horizontal_row_tail(s0 + sw, d0 + dw, t, 4 * groups);
   }
-#undef RADAR4D_COLUMN
-  if (pair < pairs)
-    horizontal_row_pairs(interleaved + static_cast<std::size_t>(pair) * src * 2, pairs - pair, t,
-                         out + static_cast<std::size_t>(2 * pair) * out_stride, out_stride);
+  for (; y < rows; ++y) {
+    halves = (reinterpret_cast<std::uintptr_t>(dst + y * dw) & 31) != 0;
+    for (int g = 0; g < groups; ++g)
+      group(src + y * sw, dst + y * dw, g, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(lower + 8 * g)),
+            _mm256_loadu_si256(reinterpret_cast<const __m256i*>(upper + 8 * g)), _mm256_loadu_pd(w0 + 4 * g),
+            _mm256_loadu_pd(w1 + 4 * g));
+    horizontal_row_tail(src + y * sw, dst + y * dw, t, 4 * groups);
+  }
 }
 #endif
 
-// The horizontal pass of row pairs with the kernel the CPU runs best.
-void horizontal_row_pairs_best(const double* interleaved, int pairs, const AxisTable& t, double* out, int out_stride) {
+// The horizontal pass of `rows` rows with the kernel the CPU runs best.
+void horizontal_rows(const double* src, int rows, const AxisTable& t, const PermutedGroups& pg, double* dst) {
 #ifdef RADAR4D_HEATMAP_AVX2
-  if (have_avx2()) return horizontal_row_pairs_avx2(interleaved, pairs, t, out, out_stride);
+  if (have_avx2()) return horizontal_rows_avx2(src, rows, t, pg, dst);
 #endif
-  horizontal_row_pairs(interleaved, pairs, t, out, out_stride);
+  for (int y = 0; y < rows; ++y)
+    horizontal_row(src + static_cast<std::size_t>(y) * t.src, dst + static_cast<std::size_t>(y) * t.dst, t);
 }
 
 // The tables of the network's sizes, computed once per process.
@@ -733,6 +775,12 @@ const AxisTable& cached_horizontal(int src, int dst) {
   if (src == kAzimuthBins && dst == 128) return t44;
   if (src == kRangeBins && dst == 256) return t256;
   throw std::logic_error("cached_horizontal: no table for " + std::to_string(src) + " -> " + std::to_string(dst));
+}
+
+const PermutedGroups& cached_groups(int src, int dst) {
+  static const PermutedGroups g44 = permuted_groups(cached_horizontal(kAzimuthBins, 128));
+  if (src == kAzimuthBins && dst == 128) return g44;
+  throw std::logic_error("cached_groups: no table for " + std::to_string(src) + " -> " + std::to_string(dst));
 }
 
 const AxisTable& cached_vertical(int src, int dst) {
@@ -784,9 +832,8 @@ void prepare(Grid& g, GridShape shape) {
     g = Grid(shape.rows, shape.cols);
 }
 
-// Raw view i to its network size. Finite grids take the fast path (the skipped identity passes
-// and the two-row horizontal kernel); others are de-interleaved and go through resize_exact with
-// both passes.
+// Raw view i to its network size. Finite grids skip the identity passes (RA and DA are their
+// horizontal pass, ER and ED their vertical pass); others go through resize_exact with both.
 void resize_view(const RawViews& raw, std::size_t i, HeatmapSet& out, std::vector<double>& scratch) {
   const View view = kViews[i];
   const GridShape from = raw_shape(view);
@@ -796,16 +843,12 @@ void resize_view(const RawViews& raw, std::size_t i, HeatmapSet& out, std::vecto
   const AxisTable& h = cached_horizontal(from.cols, to.cols);
   const AxisTable& v = cached_vertical(from.rows, to.rows);
   if (!raw.finite) {
-    Grid row_major;
-    raw.copy_out(i, row_major);
-    resize_exact(row_major.values.data(), from.rows, from.cols, dst, to.rows, to.cols, h, v, scratch, false);
-    return;
-  }
-  if (kInterleaved[i] && from.rows == to.rows) {  // RA, DA: the horizontal pass only
-    horizontal_row_pairs_best(raw.view[i], from.rows / 2, h, dst, to.cols);
-  } else if (kInterleaved[i]) {  // EA: both passes
+    resize_exact(raw.view[i], from.rows, from.cols, dst, to.rows, to.cols, h, v, scratch, false);
+  } else if (from.rows == to.rows) {  // RA, DA: the horizontal pass only
+    horizontal_rows(raw.view[i], from.rows, h, cached_groups(from.cols, to.cols), dst);
+  } else if (from.cols != to.cols) {  // EA: both passes
     scratch.resize(static_cast<std::size_t>(from.rows) * to.cols);
-    horizontal_row_pairs_best(raw.view[i], from.rows / 2, h, scratch.data(), to.cols);
+    horizontal_rows(raw.view[i], from.rows, h, cached_groups(from.cols, to.cols), scratch.data());
     for (int dy = 0; dy < to.rows; ++dy)
       vertical_row(scratch.data() + static_cast<std::size_t>(v.row0[dy]) * to.cols,
                    scratch.data() + static_cast<std::size_t>(v.row1[dy]) * to.cols, v.w0[dy], v.w1[dy],
@@ -883,12 +926,12 @@ void project_two_threads(std::span<const ProjectedPoint> points, const PointStat
     s.raw.finite = sums_finite(std::max(largest_a, largest_b), n);
     tbb::parallel_invoke(
         [&] {
-          update_views<0, 3>(mode, s.raw, s.cells, n);
+          update_views(mode, s.raw, s.cells, 0, 3, n);
           if (mode == 2) divide_by_counts(s.raw, 0, 3);
           for (std::size_t i = 0; i < 3; ++i) resize_view_best(s.raw, i, out, s.resize[0]);
         },
         [&] {
-          update_views<3, 2>(mode, s.raw, s.cells, n);
+          update_views(mode, s.raw, s.cells, 3, 2, n);
           if (mode == 2) divide_by_counts(s.raw, 3, 2);
           for (std::size_t i = 3; i < 5; ++i) resize_view_best(s.raw, i, out, s.resize[1]);
         });

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -173,6 +175,86 @@ TEST(BinPoints, BinsAreThoseOfTheDivisionNotOfAReciprocal) {
       EXPECT_EQ(h[View::kElevationDoppler].at(0, expected), 10) << c.range;
     }
   }
+}
+
+// The vector kernels bin in single precision and send lanes they cannot prove exact to the
+// double path (heatmaps.cpp, FloatBinning): points within a few float ulps of every tie, on stats
+// whose minimum is large next to the span (the bound's worst terms), binned in frames of 16
+// (whole vector blocks), on both kernels, must land where the spec's double expression says.
+// Each point's power is 2^i, so the sum realization's cells tell which points they hold.
+TEST(BinPoints, VectorKernelsMatchTheDoubleExpressionNearTies) {
+  struct Variant {
+    ValueInterval range, doppler;
+    ImageSize image;
+  };
+  const Variant variants[] = {{{0, 255}, {-128, 127}, {640, 512}},
+                              {{0.4123, 83.7}, {-13.31, 13.3}, {640, 512}},
+                              {{900.25, 1000.5}, {-500, 500}, {1920, 1080}},
+                              {{-3000, -2950.5}, {4100, 4300.75}, {45, 29}}};
+  std::mt19937 rng(99);
+  std::uniform_int_distribution<int> ulps(-48, 48);
+  std::uniform_real_distribution<double> unit(0, 1);
+  constexpr int kFrame = 16;
+  int checked = 0;
+  for (const Variant& var : variants) {
+    PointStatistics s = exact_stats();
+    s.range_m = var.range;
+    s.doppler_mps = var.doppler;
+    s.power_db = {0, 1e6};
+    const double w1 = var.image.width_px - 1, h1 = var.image.height_px - 1;
+    // A float near the tie k + 0.5 of (x − min) · bins / span, a few ulps to either side.
+    auto near_tie = [&](double min, double span, int bins) {
+      const int k = static_cast<int>(unit(rng) * (bins + 2)) - 1;
+      float x = static_cast<float>(min + (k + 0.5) * span / bins);
+      const int steps = ulps(rng);
+      for (int i = 0; i < std::abs(steps); ++i) x = std::nextafter(x, steps < 0 ? -1e30f : 1e30f);
+      return x;
+    };
+    for (bool baseline : {false, true}) {
+      use_baseline_kernels_for_testing(baseline);
+      for (int frame = 0; frame < 1500; ++frame) {
+        std::vector<ProjectedPoint> pts(kFrame);
+        for (int i = 0; i < kFrame; ++i)
+          pts[i] = point(near_tie(0, w1, 43), near_tie(0, h1, 27), near_tie(s.range_m.min, s.range_m.max - s.range_m.min, 255),
+                         static_cast<float>(1 << i), near_tie(s.doppler_mps.min, s.doppler_mps.max - s.doppler_mps.min, 255));
+        const HeatmapSet h = bin_points(pts, s, Realization::kSumPower, var.image);
+        // Where each point is in each view: the cells whose sums have its bit.
+        using Cells = std::vector<std::pair<int, int>>;
+        std::array<std::array<Cells, kFrame>, 5> where;
+        for (std::size_t view = 0; view < 5; ++view) {
+          const Grid& g = h.views[view];
+          for (int row = 0; row < g.rows; ++row)
+            for (int col = 0; col < g.cols; ++col)
+              for (int i = 0; g.at(row, col) != 0 && i < kFrame; ++i)
+                if ((static_cast<std::uint32_t>(g.at(row, col)) >> i) & 1) where[view][i].emplace_back(row, col);
+        }
+        for (int i = 0; i < kFrame; ++i) {
+          const ProjectedPoint& p = pts[i];
+          const double a = std::nearbyint((static_cast<double>(p.u_px) * 43) / w1);
+          const double e = std::nearbyint((static_cast<double>(p.v_px) * 27) / h1);
+          double r = std::nearbyint(((static_cast<double>(p.range_m) - s.range_m.min) * 255) / (s.range_m.max - s.range_m.min));
+          double d = std::nearbyint(((static_cast<double>(p.doppler_mps) - s.doppler_mps.min) * 255) /
+                                    (s.doppler_mps.max - s.doppler_mps.min));
+          const bool kept = a >= 0 && a <= 43 && e >= 0 && e <= 27 && r >= 0;
+          r = std::min(r, 255.0);
+          d = std::clamp(d, 0.0, 255.0);
+          auto cells_of = [&](View view) { return where[static_cast<std::size_t>(view)][i]; };
+          auto one = [&](double row, double col) { return kept ? Cells{{static_cast<int>(row), static_cast<int>(col)}} : Cells{}; };
+          const std::string what = "u " + std::to_string(p.u_px) + " v " + std::to_string(p.v_px) + " range " +
+                                   std::to_string(p.range_m) + " doppler " + std::to_string(p.doppler_mps) +
+                                   (baseline ? " (baseline)" : "");
+          ASSERT_EQ(cells_of(View::kElevationAzimuth), one(e, a)) << what;
+          ASSERT_EQ(cells_of(View::kElevationRange), one(e, r)) << what;
+          ASSERT_EQ(cells_of(View::kElevationDoppler), one(e, d)) << what;
+          ASSERT_EQ(cells_of(View::kRangeAzimuth), one(r, a)) << what;
+          ASSERT_EQ(cells_of(View::kDopplerAzimuth), one(d, a)) << what;
+          ++checked;
+        }
+      }
+    }
+  }
+  use_baseline_kernels_for_testing(false);
+  EXPECT_EQ(checked, 4 * 2 * 1500 * kFrame);
 }
 
 TEST(BinPoints, PointsOutsideTheExtendedFrameAreSkipped) {
