@@ -118,7 +118,7 @@ class Reader {
 
 YAML::Node load_single_document(const std::string& file, const std::string& text) {
   try {
-    std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    std::vector<YAML::Node> documents = load_yaml_documents(text);
     if (documents.size() > 1) {
       throw InputError(file, yaml_line_of(documents[1]),
                        "a calibration file holds one YAML document, this one holds " +

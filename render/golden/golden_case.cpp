@@ -41,7 +41,7 @@ class CaseReader {
     std::ostringstream text;
     text << in.rdbuf();
     try {
-      std::vector<YAML::Node> documents = YAML::LoadAll(text.str());
+      std::vector<YAML::Node> documents = load_yaml_documents(text.str());
       if (documents.size() > 1) fail(yaml_line_of(documents[1]), "case.yaml holds one YAML document");
       if (documents.empty() || !documents.front().IsMap()) {
         fail(documents.empty() ? 0 : yaml_line_of(documents.front()), "expected a mapping of case keys");

@@ -49,7 +49,7 @@ YamlDocument YamlDocument::load(const std::string& file) {
 
 YamlDocument YamlDocument::parse(const std::string& text, const std::string& file_for_messages) {
   try {
-    std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    std::vector<YAML::Node> documents = load_yaml_documents(text);
     if (documents.size() > 1) {
       throw InputError(file_for_messages, YamlDocument::line_of(documents[1]),
                        "a scene file holds one YAML document, this one holds " + std::to_string(documents.size()));

@@ -226,6 +226,8 @@ TEST(CalibrationFileErrors, BadFilesAreErrors) {
   expect_bad("empty.yaml", "", 0, {"empty"});
   expect_bad("scalar.yaml", "just words\n", 1, {"expected a mapping"});
   expect_bad("two_documents.yaml", std::string(kExample) + "---\n" + kExample, 13, {"one YAML document"});
+  // A document starting with ',' makes yaml-cpp 0.7's LoadAll loop forever (tests/fuzz/ found it).
+  expect_bad("stray_comma.yaml", ",\n" + std::string(kExample), 1, {"invalid YAML: unexpected ','"});
 
   TempDir tmp;
   const fs::path missing = tmp / "missing.yaml";

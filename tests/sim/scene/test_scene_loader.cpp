@@ -127,6 +127,23 @@ TEST(SceneLoader, ErrorsNameTheFileAndLine) {
   }
 }
 
+// yaml-cpp 0.7's LoadAll never returns on a document that starts with a ',' (it yields the same
+// empty document forever); tests/fuzz/fuzz_scene found it. Refused at the comma's line.
+TEST(SceneLoader, AStrayCommaIsAnErrorAtItsLineNotAHang) {
+  TempDir dir;
+  for (const auto& [text, line] :
+       {std::pair{std::string(","), 1}, std::pair{std::string("# comment\n    ,abel: f\n"), 2},
+        std::pair{",\n" + std::string(kScene), 1}}) {
+    try {
+      load(dir, text);
+      FAIL() << "accepted " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), line) << e.what();
+      EXPECT_NE(e.detail().find("invalid YAML: unexpected ','"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(SceneLoader, SeedsSpanTheFullUnsignedRange) {
   TempDir dir;
   std::string text = kScene;
