@@ -67,6 +67,59 @@ TEST(Npy, BadFilesAreInputErrorsNamingTheFile) {
   EXPECT_THROW((void)infer::read_npy_f4(tmp / "good.npy"), InputError);
 }
 
+// A version 1.0 file with `dict` as its header (padded, newline-ended) and `data` after it.
+std::string npy_with_header(const std::string& dict, const std::string& data) {
+  std::string header = dict;
+  while ((10 + header.size() + 1) % 16 != 0) header += ' ';
+  header += '\n';
+  std::string out("\x93NUMPY\x01\x00", 8);
+  out += static_cast<char>(header.size() & 0xff);
+  out += static_cast<char>(header.size() >> 8);
+  return out + header + data;
+}
+
+TEST(Npy, HeadersParseInAnyKeyOrderQuoteAndSpacing) {
+  TempDir tmp;
+  const std::string eight_doubles(64, '\0');
+  write_text(tmp / "a.npy", npy_with_header("{'descr': '<f8', 'fortran_order': False, 'shape': (2, 4), }", eight_doubles));
+  write_text(tmp / "b.npy", npy_with_header("{ \"shape\" :(8,),\"fortran_order\":False , \"descr\":'<f8'}", eight_doubles));
+  write_text(tmp / "c.npy", npy_with_header("{'descr': '<f8', 'fortran_order': False, 'shape': (2L, 4L), }", eight_doubles));
+  write_text(tmp / "scalar.npy", npy_with_header("{'descr': '<f8', 'fortran_order': False, 'shape': (), }", std::string(8, '\0')));
+  EXPECT_EQ(infer::read_npy_f8(tmp / "a.npy").shape, (std::vector<std::size_t>{2, 4}));
+  EXPECT_EQ(infer::read_npy_f8(tmp / "b.npy").shape, (std::vector<std::size_t>{8}));
+  EXPECT_EQ(infer::read_npy_f8(tmp / "c.npy").shape, (std::vector<std::size_t>{2, 4}));
+  EXPECT_EQ(infer::read_npy_f8(tmp / "scalar.npy").values.size(), 1u);
+}
+
+// Headers xtensor's parser read past the ends of (tests/fuzz/fuzz_npy found the first), and
+// other malformed dicts: each an InputError saying what is wrong.
+TEST(Npy, MalformedHeadersAreInputErrorsSayingWhy) {
+  TempDir tmp;
+  const std::vector<std::pair<std::string, std::string>> headers = {
+      {"{'descr': '<f8', 'fortran_order': False, 'shape'() :, }", "expected ':'"},
+      {"", "expected '{'"},
+      {"{'descr': '<f8', 'fortran_order': False, 'shape': (}", "expected a dimension"},
+      {"{'descr': '<f8', 'fortran_order': False, 'shape': (2, 2)", "expected ',' or '}'"},
+      {"{'descr': '<f8', 'fortran_order': Maybe, 'shape': (2, 2)}", "expected True or False"},
+      {"{'descr': '<f8, 'fortran_order': False, 'shape': (2, 2)}", "expected ',' or '}'"},
+      {"{'descr': '<f8', 'shape': (2, 2)}", "the header needs 'descr', 'fortran_order' and 'shape'"},
+      {"{'descr': '<f8', 'descr': '<f8', 'fortran_order': False, 'shape': (4,)}", "repeated key 'descr'"},
+      {"{'descr': '<f8', 'fortran_order': False, 'shape': (4,), 'extra': 1}", "unknown key 'extra'"},
+      {"{'descr': '<f8', 'fortran_order': False, 'shape': (99999999999999999999999,)}", "dimension too large"},
+      {"{'descr': '<f8', 'fortran_order': False, 'shape': (4,)} x", "text after the header's dict"},
+  };
+  for (std::size_t i = 0; i < headers.size(); ++i) {
+    const auto file = tmp / ("h" + std::to_string(i) + ".npy");
+    write_text(file, npy_with_header(headers[i].first, std::string(32, '\0')));
+    try {
+      (void)infer::read_npy_f8(file);
+      ADD_FAILURE() << headers[i].first << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("bad .npy header: " + headers[i].second)) << headers[i].first;
+    }
+  }
+}
+
 std::vector<infer::SequenceInfo> sequences(int count, std::size_t frames) {
   std::vector<infer::SequenceInfo> out;
   for (int i = 0; i < count; ++i) out.push_back({"seq_" + std::to_string(i), frames + static_cast<std::size_t>(i % 3), {}});
