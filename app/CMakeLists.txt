@@ -15,6 +15,31 @@ if(RADAR4D_INFER_ONLY)
   target_compile_definitions(radar4d PRIVATE RADAR4D_INFER_ONLY)
   target_link_libraries(radar4d PRIVATE radar4d_infer_data radar4d_networks_api CLI11::CLI11 radar4d_logging nlohmann_json::nlohmann_json)
 else()
+  # ROS 1 bags (app/rosbag_io.hpp), the one unit that includes ROS. Found by hand: Debian's catkin
+  # config for rosbag_storage pulls ROS 2's ament in through pluginlib, and rosbag_storage.pc
+  # requires a pluginlib.pc that Debian does not ship. rosbag/bag.h includes pluginlib and
+  # class_loader, which include rcutils, rcpputils and ament_index_cpp from folders of their own.
+  find_path(RADAR4D_ROSBAG_INCLUDE_DIR rosbag/bag.h REQUIRED)
+  set(RADAR4D_ROSBAG_INCLUDE_DIRS ${RADAR4D_ROSBAG_INCLUDE_DIR})
+  foreach(header pluginlib/class_loader.hpp class_loader/class_loader.hpp rcutils/allocator.h rcpputils/env.hpp
+                 ament_index_cpp/get_package_prefix.hpp)
+    string(REGEX REPLACE "/.*" "" package ${header})
+    find_path(RADAR4D_${package}_INCLUDE_DIR ${header} PATH_SUFFIXES ${package} REQUIRED)
+    list(APPEND RADAR4D_ROSBAG_INCLUDE_DIRS ${RADAR4D_${package}_INCLUDE_DIR})
+  endforeach()
+  set(RADAR4D_ROSBAG_LIBRARIES)
+  foreach(library rosbag_storage roscpp_serialization rostime cpp_common console_bridge class_loader boost_filesystem)
+    find_library(RADAR4D_${library}_LIBRARY ${library} REQUIRED)
+    list(APPEND RADAR4D_ROSBAG_LIBRARIES ${RADAR4D_${library}_LIBRARY})
+  endforeach()
+  add_library(radar4d_rosbag_io STATIC rosbag_io.cpp)
+  # C++17: ROS 1's generated message headers use std::allocator<void>::rebind, gone in C++20.
+  set_target_properties(radar4d_rosbag_io PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(radar4d_rosbag_io PRIVATE ${RADAR4D_ROOT})
+  # SYSTEM: boost and the message headers warn under -Wpedantic.
+  target_include_directories(radar4d_rosbag_io SYSTEM PRIVATE ${RADAR4D_ROSBAG_INCLUDE_DIRS})
+  target_link_libraries(radar4d_rosbag_io PRIVATE ${RADAR4D_ROSBAG_LIBRARIES} radar4d_logging)
+
   add_executable(radar4d
     ${RADAR4D_NETWORK_COMMANDS}
     frame_json.cpp
@@ -26,6 +51,9 @@ else()
     generate_command.cpp
     recorded_projection.cpp
     project_command.cpp
+    simulation_bag.cpp
+    bag_extraction.cpp
+    extract_command.cpp
     data_paths.cpp
     scenario_run.cpp
     live_run.cpp
@@ -34,7 +62,8 @@ else()
   )
   # The source tree is the last place the built-in scene and the shipped model are looked for.
   set_source_files_properties(data_paths.cpp PROPERTIES COMPILE_DEFINITIONS RADAR4D_SOURCE_ROOT="${RADAR4D_ROOT}")
-  target_link_libraries(radar4d PRIVATE radar4d_sim radar4d_infer radar4d_render radar4d_golden radar4d_networks_api CLI11::CLI11 radar4d_logging nlohmann_json::nlohmann_json TBB::tbb)
+  target_link_libraries(radar4d PRIVATE radar4d_sim radar4d_infer radar4d_render radar4d_golden radar4d_networks_api CLI11::CLI11 radar4d_logging nlohmann_json::nlohmann_json TBB::tbb
+                        radar4d_rosbag_io)
 endif()
 # The binary sits at the top of the build tree, where the README and the tests call it.
 set_target_properties(radar4d PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -14,6 +14,7 @@ Command add_render_command(CLI::App& app);
 Command add_golden_command(CLI::App& app);
 Command add_generate_command(CLI::App& app);
 Command add_project_command(CLI::App& app);
+Command add_extract_command(CLI::App& app);
 Command add_models_command(CLI::App& app);
 Command add_train_command(CLI::App& app);
 Command add_eval_command(CLI::App& app);

@@ -1,11 +1,13 @@
 // radar4d generate SCENE... --out DIR: a Dataset4d dataset, one sequence per scene
 // (app/dataset_generation.hpp); `--shard K/N` makes a deterministic share of the frames and
-// `--merge DIR` finishes a sharded dataset; `--resume` skips finished frames.
+// `--merge DIR` finishes a sharded dataset; `--resume` skips finished frames. ROS 1 bags are
+// refused with a pointer to `radar4d project BAG`.
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "app/bag_extraction.hpp"
 #include "app/commands.hpp"
 #include "app/dataset_generation.hpp"
 #include "core/error.hpp"
@@ -33,6 +35,15 @@ int run_generate(const GenerateOptions& options) {
       throw UsageError("--merge DIR takes no scenes, --shard or --resume");
     }
     return merge_dataset(options.merge);
+  }
+  // A bag is recorded data: its statistics are measured, where generate fixes them from the
+  // sensor preset, so it goes through project rather than into a synthetic dataset.
+  for (const std::string& scene : options.scenes) {
+    if (looks_like_ros1_bag(scene)) {
+      throw InputError(scene, 0,
+                       "is a ROS 1 bag, i.e. recorded data: make its dataset with `radar4d project " + scene +
+                           " --out DIR` (generate makes sequences from scene files)");
+    }
   }
   GenerateRequest request;
   request.scenes = options.scenes;

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   add(radar4d::app::add_simulate_command(app));
   add(radar4d::app::add_generate_command(app));
   add(radar4d::app::add_project_command(app));
+  add(radar4d::app::add_extract_command(app));
   add(radar4d::app::add_render_command(app));
   add(radar4d::app::add_golden_command(app));
   add(radar4d::app::add_stress_command(app));

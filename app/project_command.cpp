@@ -1,5 +1,5 @@
-// radar4d project PCD_DIR --out DIR [--calib FILE]: a Dataset4d dataset from recorded PCD
-// sequences (app/recorded_projection.hpp), with the point statistics measured or taken from
+// radar4d project PCD_DIR|BAG --out DIR [--calib FILE]: a Dataset4d dataset from recorded PCD
+// sequences or a ROS 1 bag (app/recorded_projection.hpp), with the point statistics measured or taken from
 // --stats (e.g. a training set's).
 #include <spdlog/spdlog.h>
 
@@ -28,6 +28,7 @@ struct ProjectOptions {
   std::uint64_t split_seed = 0;
   double reference_snr_db = 45.0;
   double power_offset_db = 0.0;
+  std::function<void(BagExtractionRequest&)> bag_topics;
 };
 
 int run_project(const ProjectOptions& options) {
@@ -36,6 +37,7 @@ int run_project(const ProjectOptions& options) {
   RecordedProjectionRequest request;
   request.pcd_dir = options.pcd_dir;
   request.out = options.out;
+  options.bag_topics(request.bag);
   if (!options.calib.empty()) request.calibration = options.calib;
   if (options.layout != "auto") {
     request.layout = infer::pcd_layout_from_string(options.layout);
@@ -61,8 +63,11 @@ int run_project(const ProjectOptions& options) {
 
 Command add_project_command(CLI::App& app) {
   auto options = std::make_shared<ProjectOptions>();
-  CLI::App* cmd = app.add_subcommand("project", "Make a Dataset4d dataset from recorded PCD sequences (one folder per sequence)");
-  cmd->add_option("pcd_dir", options->pcd_dir, "Folder of sequences (or one sequence): *.pcd files or `radar4d simulate` output")
+  CLI::App* cmd = app.add_subcommand(
+      "project", "Make a Dataset4d dataset from recorded PCD sequences (one folder per sequence) or a ROS 1 bag");
+  cmd->add_option("pcd_dir", options->pcd_dir,
+                  "Folder of sequences (or one sequence): *.pcd files or `radar4d simulate` output; or a ROS 1 bag "
+                  "(one sequence, radar clouds paired with the closest thermal image)")
       ->required();
   cmd->add_option("--out", options->out, "Output folder; the dataset goes into OUT/Dataset4d")->capture_default_str();
   cmd->add_option("--calib", options->calib, "Radar-to-thermal calibration (docs/calibration.md) for radar-frame PCDs");
@@ -76,6 +81,7 @@ Command add_project_command(CLI::App& app) {
   cmd->add_option("--reference-snr-db", options->reference_snr_db,
                   "SNR of 1 m² at 10 m, to derive RCS for layouts without it")->capture_default_str();
   cmd->add_option("--power-offset-db", options->power_offset_db, "power = SNR + offset, to derive RCS")->capture_default_str();
+  options->bag_topics = add_bag_topic_options(*cmd, false);
   return [options]() { return run_project(*options); };
 }
 

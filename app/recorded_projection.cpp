@@ -59,7 +59,26 @@ infer::ImageSize image_size_of(const std::optional<infer::ThermalCalibration>& c
 }  // namespace
 
 infer::DatasetSummary project_recorded_sequences(const RecordedProjectionRequest& request) {
-  const std::vector<infer::RecordedSequence> sequences = infer::find_recorded_sequences(request.pcd_dir);
+  // A ROS 1 bag becomes one recorded sequence (named after it) in a scratch folder first: every
+  // message is then read and checked before the dataset folder is touched, as PCD input is.
+  std::optional<ScratchFolder> extracted;
+  fs::path pcd_dir = request.pcd_dir;
+  std::error_code bag_ec;
+  if (fs::is_regular_file(request.pcd_dir, bag_ec)) {
+    const fs::path root = request.out / infer::kDataset4dFolder;
+    if (fs::exists(root, bag_ec) && !fs::is_empty(root, bag_ec)) {
+      throw UsageError(root.string() + " already exists and is not empty; choose another --out");
+    }
+    extracted.emplace(request.out / ".radar4d-bag");
+    BagExtractionRequest bag = request.bag;
+    bag.bags = {request.pcd_dir};
+    bag.out = extracted->folder();
+    bag.topics.camera.clear();  // a dataset has no use for the color images
+    bag.camera_required = false;
+    extract_bags(bag);
+    pcd_dir = extracted->folder();
+  }
+  const std::vector<infer::RecordedSequence> sequences = infer::find_recorded_sequences(pcd_dir);
   std::optional<infer::ThermalCalibration> shared_calibration;
   if (request.calibration) shared_calibration = infer::read_calibration_file(*request.calibration);
   std::vector<std::optional<infer::ThermalCalibration>> calibrations;

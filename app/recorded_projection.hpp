@@ -1,4 +1,5 @@
-// Recorded PCD sequences (or `radar4d simulate` output) into a Dataset4d dataset
+// Recorded PCD sequences (or `radar4d simulate` output, or a ROS 1 bag, extracted first into a
+// scratch folder inside the output folder) into a Dataset4d dataset
 // (infer/dataset/recorded_sequences.hpp): what `radar4d project` does, and what `radar4d infer`
 // does to such an input with the point statistics and realization of its checkpoint. Two passes,
 // as the authors' compilation: the first reads and checks every file and collects the point
@@ -13,6 +14,7 @@
 #include <optional>
 #include <string>
 
+#include "app/bag_extraction.hpp"
 #include "infer/dataset/dataset4d.hpp"
 #include "infer/heatmap/heatmaps.hpp"
 #include "infer/io/recorded_pcd.hpp"
@@ -20,7 +22,8 @@
 namespace radar4d::app {
 
 struct RecordedProjectionRequest {
-  std::filesystem::path pcd_dir;
+  std::filesystem::path pcd_dir;                     // or a ROS 1 bag (app/bag_extraction.hpp)
+  BagExtractionRequest bag;                          // its topics (bags and out are set here)
   std::filesystem::path out;                         // the dataset goes into out/Dataset4d, new or empty
   std::optional<std::filesystem::path> calibration;  // for every sequence; else each one's calibration.yaml
   std::optional<infer::PcdLayout> layout;            // std::nullopt: recognised per file

@@ -30,6 +30,7 @@ struct MainJobOptions {
   bool live = false;
   std::optional<double> live_rate_hz;
   infer::RunOptions run;
+  RosbagCommandLine rosbag;
 };
 
 int run_live(const ScenarioRequest& request, std::optional<double> rate_hz) {
@@ -57,6 +58,8 @@ int run_main_job(const MainJobOptions& options) {
   request.frames = options.frames;
   request.seed = options.seed;
   request.run = options.run;
+  request.rosbag = rosbag_options_from(options.rosbag);
+  if (options.live && request.rosbag) throw UsageError("--rosbag records the simulated frames of a run, not of --live");
   if (options.live) return run_live(request, options.live_rate_hz);
   if (options.live_rate_hz) throw UsageError("--live-rate needs --live");
   const ScenarioResult result = run_scenario(request);
@@ -91,6 +94,7 @@ Command add_run_command(CLI::App& app) {
                  "and each stage's latency (live.json)");
   cmd->add_option("--live-rate", options->live_rate_hz, "With --live: the pace in Hz (default: the scene's frame rate; 0: unpaced)");
   add_run_options(*cmd, options->run);
+  add_rosbag_options(*cmd, options->rosbag);
   return [options]() { return run_main_job(*options); };
 }
 

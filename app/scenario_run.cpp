@@ -93,6 +93,7 @@ ScenarioResult run_scenario(const ScenarioRequest& request) {
   simulation.frames = request.frames;
   simulation.seed = request.seed;
   simulation.threads = request.run.threads;
+  simulation.rosbag = request.rosbag;
   write_simulation(simulation);
   result.simulate_s = seconds_since(start);
 

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "app/simulation_bag.hpp"
 #include "infer/metrics/segmentation_metrics.hpp"
 #include "infer/model/network_module.hpp"
 
@@ -33,6 +34,7 @@ struct ScenarioRequest {
   std::optional<std::uint64_t> seed;     // default: the scene's
   std::filesystem::path checkpoint;
   infer::RunOptions run;
+  std::optional<SimulationBagOptions> rosbag;  // also record the simulated run as a ROS 1 bag
 };
 
 struct ScenarioResult {

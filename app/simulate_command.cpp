@@ -1,6 +1,7 @@
 // radar4d simulate SCENE --out DIR: per frame radar.pcd, camera.png, thermal.png, labels.png
 // (person ids in the thermal camera frame) and frame.json, and DIR/scene.yaml
-// (app/simulation_output.hpp).
+// (app/simulation_output.hpp); with --rosbag FILE also the run as a ROS 1 bag
+// (app/simulation_bag.hpp).
 #include <memory>
 #include <optional>
 #include <string>
@@ -18,6 +19,7 @@ struct SimulateOptions {
   std::optional<std::uint64_t> seed;
   int threads = 0;
   bool ascii = false;
+  RosbagCommandLine rosbag;
 };
 
 int run_simulate(const SimulateOptions& options) {
@@ -28,6 +30,7 @@ int run_simulate(const SimulateOptions& options) {
   request.seed = options.seed;
   request.threads = options.threads;
   request.ascii = options.ascii;
+  request.rosbag = rosbag_options_from(options.rosbag);
   return write_simulation(request);
 }
 
@@ -43,6 +46,7 @@ Command add_simulate_command(CLI::App& app) {
   cmd->add_option("--seed", options->seed, "Run seed (default: the scene's)");
   cmd->add_option("--threads", options->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_flag("--ascii", options->ascii, "Write ASCII PCD instead of binary");
+  add_rosbag_options(*cmd, options->rosbag);
   return [options]() { return run_simulate(*options); };
 }
 

@@ -52,8 +52,17 @@ int write_simulation(const SimulationRequest& request) {
                simulator.world().static_triangle_count(), scene.people.size(), frames, scene.frame_rate_hz,
                simulator.seed(), threads);
 
-  const fs::path& out = request.out;
+  // The bag's temporary is opened before anything else is written, so a path that cannot be
+  // written stops the run with nothing left behind; it gets its final name when every frame is in.
   std::error_code ec;
+  std::optional<SimulationBag> bag;
+  if (request.rosbag) {
+    const fs::path parent = request.rosbag->file.parent_path();
+    if (!parent.empty()) fs::create_directories(parent, ec);
+    bag.emplace(*request.rosbag, simulator.calibration());
+  }
+
+  const fs::path& out = request.out;
   fs::create_directories(out / "frames", ec);
   if (ec) throw UsageError("cannot create output folder " + out.string() + ": " + ec.message());
   sim::Scene resolved = scene;
@@ -88,10 +97,19 @@ int write_simulation(const SimulationRequest& request) {
     labels_s += seconds_since(start);
     infer::write_label_png(folder / "labels.png", labels);
     write_file_atomically(folder / "frame.json", frame_json(simulator, result).dump(2) + "\n");
+    if (bag) {
+      bag->add_frame(result.radar.time_s, result.ego, result.radar.points, thermal,
+                     request.rosbag->topics.labels.empty() ? nullptr : &labels, camera);
+    }
     total_points += result.radar.points.size();
     if (progress) progress->advance(static_cast<size_t>(frame) + 1);
   }
   if (progress) progress->finish();
+  if (bag) {
+    bag->finish();
+    spdlog::info("recorded the run as ROS 1 bag {} (stamps from {})", request.rosbag->file.string(),
+                 rosbag_io::stamp_text(request.rosbag->start_ns));
+  }
   const double per_frame_ms = 1000.0 / std::max(frames, 1);
   spdlog::info("wrote {} frames ({} points) to {}; per frame: radar {:.1f} ms, camera and thermal images {:.1f} ms, "
                "labels {:.1f} ms",

@@ -1,13 +1,15 @@
 // The raw sensor outputs of one simulated run, as `radar4d simulate` writes them (and the golden
 // harness, which pins the Embree ISA and the thread count): DIR/scene.yaml (the scene as
 // resolved) and per frame DIR/frames/<000000>/ radar.pcd, camera.png, thermal.png, labels.png
-// and frame.json.
+// and frame.json; and, on request, the same run as a ROS 1 bag (app/simulation_bag.hpp).
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+
+#include "app/simulation_bag.hpp"
 
 namespace radar4d::app {
 
@@ -22,6 +24,7 @@ struct SimulationRequest {
   bool ascii = false;                  // ASCII instead of binary PCD
   std::string embree_isa;              // "" = the best this CPU has; "avx2" for goldens
   bool progress = true;                // a progress bar (terminal) or log lines
+  std::optional<SimulationBagOptions> rosbag;  // also record the run as a ROS 1 bag
 };
 
 // Reads and checks the scene before anything is written, then simulates and writes every

@@ -4,7 +4,9 @@
 // place that owns both formats. Writers go through a temporary name and rename into place.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <vector>
 
 #include "core/image.hpp"
 
@@ -28,5 +30,16 @@ void write_temperature_png(const std::filesystem::path& file, const TemperatureI
 // The temperatures (count × 0.01 K); InputError as above when the file is not a 16-bit
 // single-channel PNG.
 TemperatureImage read_temperature_png(const std::filesystem::path& file);
+
+// The counts thermal.png holds (round(kelvin / 0.01), clamped as above), row-major: also the
+// samples of the `mono16` thermal images `simulate --rosbag` records, so bag and PNG agree.
+// std::invalid_argument for a non-finite temperature.
+std::vector<std::uint16_t> temperature_counts(const TemperatureImage& image);
+
+// A thermal PNG from counts already in that encoding (a recorded mono16 image), the same bytes
+// write_temperature_png writes for the temperatures they stand for. std::invalid_argument as
+// write_temperature_png's.
+void write_temperature_counts_png(const std::filesystem::path& file, int width_px, int height_px,
+                                  const std::vector<std::uint16_t>& counts);
 
 }  // namespace radar4d::infer

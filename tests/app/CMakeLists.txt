@@ -27,6 +27,10 @@ add_dependencies(test_simulate_images radar4d)
 # generate and project end to end (NumPy checks the dataset; shards, resume, recorded layouts).
 radar4d_add_test(test_generate SOURCES test_generate.cpp LIBS radar4d_infer GTest::gmock)
 add_dependencies(test_generate radar4d)
+# ROS 1 bags end to end (issue 10): simulate --rosbag read by python3-rosbag against the run's
+# PCDs, extract and project round trips to generate's heatmaps, compression, determinism.
+radar4d_add_test(test_rosbag SOURCES test_rosbag.cpp LIBS GTest::gmock)
+add_dependencies(test_rosbag radar4d)
 # train, eval and infer end to end: the acceptance run (CNN-3 at width 1/8 reaches person Dice
 # 0.9 on a 20-frame dataset), metrics, predictions NumPy reads, determinism, resume, bad input.
 # Label `training` to leave it out (ctest -LE training); it runs by default.
