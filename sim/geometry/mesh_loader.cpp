@@ -9,13 +9,17 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/error.hpp"
 #include "sim/scene/material_colors.hpp"
@@ -66,8 +70,78 @@ void check_glb_length(const fs::path& file) {
   }
 }
 
+// A PLY header declares how many elements of each kind follow, and assimp allocates for that
+// many before reading them: a header claiming 4e9 vertices made it ask for 48 GB (which aborts a
+// sanitized build, and could succeed lazily on an overcommitting machine). Each element needs at
+// least its scalar properties' bytes (binary; one byte per list count) or two characters per
+// property (ASCII: a digit and a separator), so a count the rest of the file cannot hold is
+// refused here. Anything this cannot parse is left to assimp to report.
+void check_ply_element_counts(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || (line != "ply" && line != "ply\r")) return;
+  bool binary = false;
+  std::vector<std::pair<std::string, std::uint64_t>> elements;  // name, count
+  std::vector<std::uint64_t> min_bytes;                          // per element of each kind
+  auto scalar_bytes = [](const std::string& type) -> std::uint64_t {
+    if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
+    if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
+    if (type == "int" || type == "uint" || type == "int32" || type == "uint32" || type == "float" || type == "float32")
+      return 4;
+    if (type == "double" || type == "float64") return 8;
+    return 0;
+  };
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (keyword == "end_header") break;
+    if (keyword == "format") {
+      std::string format;
+      words >> format;
+      binary = format.rfind("binary", 0) == 0;
+    } else if (keyword == "element") {
+      std::string name;
+      std::uint64_t count = 0;
+      if (!(words >> name >> count)) return;
+      elements.emplace_back(name, count);
+      min_bytes.push_back(0);
+    } else if (keyword == "property" && !elements.empty()) {
+      std::string type;
+      words >> type;
+      std::uint64_t bytes = binary ? scalar_bytes(type) : 2;
+      if (type == "list") {
+        std::string count_type;
+        words >> count_type;
+        bytes = binary ? scalar_bytes(count_type) : 2;
+      }
+      if (bytes == 0) return;  // an unknown type: assimp says what is wrong
+      min_bytes.back() += bytes;
+    }
+  }
+  if (!in) return;  // no end_header
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(file, ec);
+  const auto header_end = in.tellg();
+  if (ec || header_end < 0) return;
+  const std::uint64_t body = size - static_cast<std::uint64_t>(header_end);
+  std::uint64_t left = body;  // what the elements so far leave at least
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    const auto& [name, count] = elements[i];
+    if (min_bytes[i] == 0) continue;
+    if (count > left / min_bytes[i]) {
+      fail(file, "cannot read mesh: the PLY header declares " + std::to_string(count) + " " + name +
+                     " elements of at least " + std::to_string(min_bytes[i]) + " bytes each, but " + std::to_string(body) +
+                     " bytes follow the header");
+    }
+    left -= count * min_bytes[i];
+  }
+}
+
 const aiScene* read(Assimp::Importer& importer, const fs::path& file, unsigned flags) {
   check_glb_length(file);
+  check_ply_element_counts(file);
   // Points and lines carry no surface for the radar: drop them.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = importer.ReadFile(file.string(), flags | aiProcess_Triangulate | aiProcess_SortByPType |
