@@ -356,9 +356,7 @@ void expect_input_error(const fs::path& file, const std::string& detail = "") {
   const pid_t pid = fork();
   ASSERT_GE(pid, 0) << "fork failed";
   if (pid == 0) {
-    const rlim_t limit = rlim_t{4} << 30;
-    rlimit as{limit, limit};
-    setrlimit(RLIMIT_AS, &as);
+    limit_address_space(rlim_t{4} << 30);
     int code = kOk;
     try {
       const auto points = read_radar_pcd(file);

@@ -451,9 +451,7 @@ ReadOutcome outcome_of(const std::function<void()>& read) {
   if (pid < 0) return {ReadOutcome::kCrashed, "fork failed", "", -1};
   if (pid == 0) {
     close(pipe_fds[0]);
-    const rlim_t limit = rlim_t{4} << 30;
-    rlimit as{limit, limit};
-    setrlimit(RLIMIT_AS, &as);
+    limit_address_space(rlim_t{4} << 30);
     std::string report;
     try {
       read();

@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -89,5 +90,25 @@ inline CommandResult run_command(const std::string& command) {
 }
 
 inline std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// Caps this process's address space (for a child that reads a hostile file, so a runaway
+// allocation fails there). Not under AddressSanitizer, which reserves terabytes of address space
+// for its shadow memory and fails its first allocation under such a cap ("Failed to mmap"): the
+// sanitized test run checks the memory errors, the main build this cap.
+inline void limit_address_space(rlim_t bytes) {
+#if defined(__SANITIZE_ADDRESS__)
+  (void)bytes;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  (void)bytes;
+#else
+  rlimit as{bytes, bytes};
+  setrlimit(RLIMIT_AS, &as);
+#endif
+#else
+  rlimit as{bytes, bytes};
+  setrlimit(RLIMIT_AS, &as);
+#endif
+}
 
 }  // namespace radar4d::testing
