@@ -17,6 +17,16 @@ option(RADAR4D_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(RADAR4D_SLOW_TESTS "Also register the slow tests (label slow), which the default run leaves out" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+
+# RADAR4D_SANITIZE: everything built with AddressSanitizer and UndefinedBehaviorSanitizer (any
+# undefined behaviour aborts), for the sanitized test run of .ci/run. With clang the code is also
+# instrumented for libFuzzer's coverage and the fuzz targets of tests/fuzz/ are built
+# (scripts/sanitized_checks.sh configures this build).
+option(RADAR4D_SANITIZE "Build with -fsanitize=address,undefined (clang: and the libFuzzer targets)" OFF)
+if(RADAR4D_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # GCC 12 reports false -Wrestrict overlaps in std::string concatenation (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-Wno-restrict)
@@ -79,6 +89,21 @@ include(cmake/install.cmake)
 if(RADAR4D_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(RADAR4D_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # libFuzzer's coverage instrumentation (a callback at every comparison) only in the readers the
+  # fuzz targets drive: everywhere it made the sanitized test suite several times slower. The
+  # sanitizer runtime gives the test programs no-op callbacks; only the fuzz targets link
+  # libFuzzer itself. The two torch sources leave LibTorch's precompiled header (built without
+  # the coverage flags) and include ATen/core/ivalue.h first, as that header does (infer/).
+  file(GLOB RADAR4D_FUZZED_SIM_SOURCES ${RADAR4D_ROOT}/sim/scene/*.cpp)
+  file(GLOB RADAR4D_FUZZED_INFER_SOURCES ${RADAR4D_ROOT}/infer/io/*.cpp)
+  list(APPEND RADAR4D_FUZZED_INFER_SOURCES ${RADAR4D_ROOT}/infer/dataset/npy.cpp)
+  set_source_files_properties(${RADAR4D_FUZZED_SIM_SOURCES} DIRECTORY sim PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+  set_source_files_properties(${RADAR4D_FUZZED_INFER_SOURCES} DIRECTORY infer PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+  set_source_files_properties(${RADAR4D_ROOT}/infer/model/torch_save_reader.cpp ${RADAR4D_ROOT}/infer/model/checkpoint.cpp
+    DIRECTORY infer PROPERTIES SKIP_PRECOMPILE_HEADERS ON COMPILE_OPTIONS "-fsanitize=fuzzer-no-link;-include;ATen/core/ivalue.h")
+  add_subdirectory(tests/fuzz)
 endif()
 if(RADAR4D_BUILD_BENCHMARKS)
   add_subdirectory(bench)

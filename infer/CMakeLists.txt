@@ -70,7 +70,9 @@ add_library(radar4d_model
 set_target_properties(radar4d_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # LibTorch's umbrella header takes about 14 s to parse; precompiled once, each of the model's
 # sources compiles in half the time (the module, the torch tests and the TMVA4D benchmark reuse it).
-target_precompile_headers(radar4d_model PRIVATE <torch/torch.h>)
+# ATen/core/ivalue.h first: clang 14 with libstdc++ 12 in C++20 cannot parse torch.h otherwise
+# (c10::List's std::vector<IValue> is instantiated before IValue is complete); GCC does not mind.
+target_precompile_headers(radar4d_model PRIVATE <ATen/core/ivalue.h> <torch/torch.h>)
 set_source_files_properties(training/samples.cpp training/training_images.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 # Predicted masks are compressed and training curves drawn with OpenCV where there is one
 # (training/training_images.cpp; the infer-only build stores masks uncompressed, draws no curves).
@@ -87,6 +89,11 @@ endif()
 
 add_library(radar4d_networks MODULE model/network_module_impl.cpp)
 target_link_libraries(radar4d_networks PRIVATE radar4d_model)
-target_precompile_headers(radar4d_networks REUSE_FROM radar4d_model)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # clang refuses a precompiled header built with another -fvisibility (GCC takes it).
+  target_precompile_headers(radar4d_networks PRIVATE <ATen/core/ivalue.h> <torch/torch.h>)
+else()
+  target_precompile_headers(radar4d_networks REUSE_FROM radar4d_model)
+endif()
 set_target_properties(radar4d_networks PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
                                                   CXX_VISIBILITY_PRESET hidden)

@@ -36,11 +36,17 @@ add_subdirectory(app)
 add_subdirectory(render)
 add_subdirectory(render/golden)
 add_subdirectory(golden)
-add_subdirectory(package)
+# The installed package's consumer links the installed static libraries without the sanitizer
+# runtime, so packaging is checked by the main build only.
+if(NOT RADAR4D_SANITIZE)
+  add_subdirectory(package)
+endif()
 
 add_test(NAME architecture COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_architecture.sh ${RADAR4D_ROOT})
 
-# Every header compiles on its own (style.md rule 2): one translation unit per header.
+# Every header compiles on its own (style.md rule 2): one translation unit per header. A compile
+# check only, so the sanitizer build (RADAR4D_SANITIZE) leaves it to the main build.
+if(NOT RADAR4D_SANITIZE)
 file(GLOB_RECURSE RADAR4D_HEADERS RELATIVE ${RADAR4D_ROOT}
   ${RADAR4D_ROOT}/core/*.hpp ${RADAR4D_ROOT}/sim/*.hpp ${RADAR4D_ROOT}/infer/*.hpp ${RADAR4D_ROOT}/render/*.hpp ${RADAR4D_ROOT}/app/*.hpp)
 set(RADAR4D_HEADER_UNITS)
@@ -53,6 +59,7 @@ endforeach()
 add_library(radar4d_header_check OBJECT ${RADAR4D_HEADER_UNITS})
 # radar4d_model brings torch's include path for infer/model/tmva4d.hpp.
 target_link_libraries(radar4d_header_check PRIVATE radar4d_sim radar4d_infer radar4d_model radar4d_render CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+endif()
 
 # The committed meshes are exactly what the committed generator writes.
 add_test(NAME assets_regenerate_identically

@@ -45,8 +45,12 @@ add_dependencies(test_run radar4d)
 # packages made unfindable, links only LibTorch and the system, and builds its torch-free
 # libraries. With RADAR4D_SLOW_TESTS=ON also the whole of it (minutes of LibTorch compiling),
 # its binaries' direct dependencies checked, and models, train, eval and infer run.
-add_test(NAME infer_only_build
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_infer_only_build.sh ${RADAR4D_ROOT} ${CMAKE_BINARY_DIR}/infer-only-quick)
+# A configure-and-compile check of another build tree: the main build runs it, the sanitized one
+# (RADAR4D_SANITIZE) has nothing to add.
+if(NOT RADAR4D_SANITIZE)
+  add_test(NAME infer_only_build
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_infer_only_build.sh ${RADAR4D_ROOT} ${CMAKE_BINARY_DIR}/infer-only-quick)
+endif()
 if(RADAR4D_SLOW_TESTS)
   add_test(NAME infer_only_build_full
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_infer_only_build.sh ${RADAR4D_ROOT} ${CMAKE_BINARY_DIR}/infer-only-full full
