@@ -28,17 +28,6 @@ std::string scene_args() {
          std::to_string(kFrames);
 }
 
-// The two trees hold the same files with the same bytes.
-void expect_same_files(const fs::path& expected_root, const fs::path& actual_root, const std::string& what) {
-  const auto expected = read_tree(expected_root);
-  const auto actual = read_tree(actual_root);
-  ASSERT_EQ(actual.size(), expected.size()) << what;
-  for (const auto& [name, bytes] : expected) {
-    ASSERT_TRUE(actual.count(name)) << what << ": " << name;
-    EXPECT_TRUE(actual.at(name) == bytes) << what << ": " << name << " differs";
-  }
-}
-
 // The reference: one uninterrupted run on two threads, made once for the suite.
 class Generate : public ::testing::Test {
  protected:

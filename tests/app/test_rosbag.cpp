@@ -34,16 +34,6 @@ std::string stem_of(int frame) {
   return name;
 }
 
-void expect_same_files(const fs::path& expected_root, const fs::path& actual_root, const std::string& what) {
-  const auto expected = read_tree(expected_root);
-  const auto actual = read_tree(actual_root);
-  ASSERT_EQ(actual.size(), expected.size()) << what;
-  for (const auto& [name, bytes] : expected) {
-    ASSERT_TRUE(actual.count(name)) << what << ": " << name;
-    EXPECT_TRUE(actual.at(name) == bytes) << what << ": " << name << " differs";
-  }
-}
-
 // One simulated run with its bag, and generate's dataset of the same scene, made once.
 class Rosbag : public ::testing::Test {
  protected:

@@ -2,6 +2,8 @@
 // limit, reading files as bytes, and listing an output tree.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
@@ -45,6 +47,17 @@ inline std::map<std::string, std::string> read_tree(const fs::path& root) {
   std::map<std::string, std::string> out;
   for (const auto& file : list_tree(root)) out[file] = read_bytes(root / file);
   return out;
+}
+
+// The two trees hold the same files with the same bytes (`what` names the comparison).
+inline void expect_same_files(const fs::path& expected_root, const fs::path& actual_root, const std::string& what) {
+  const auto expected = read_tree(expected_root);
+  const auto actual = read_tree(actual_root);
+  ASSERT_EQ(actual.size(), expected.size()) << what;
+  for (const auto& [name, bytes] : expected) {
+    ASSERT_TRUE(actual.count(name)) << what << ": " << name;
+    EXPECT_TRUE(actual.at(name) == bytes) << what << ": " << name << " differs";
+  }
 }
 
 // Splits on '\n'; a trailing newline does not give an extra empty line.
