@@ -197,15 +197,23 @@ say "node $node idle after $(($(date +%s) - start)) s"
 scenes="$source_dir/scenes/yard_demo.yaml $source_dir/scenes/tent_dust_stand_clear.yaml"
 set -- --frames 4 --threads 1
 cd "$tmp" || fail "cd $tmp"
+# submit SCRIPT ARGS...: runs scripts/slurm/SCRIPT, which prints the array job's id and the id of
+# the job queued after it; sets first_job and second_job.
+submit() {
+  script=$1
+  shift
+  ids=$(RADAR4D="$radar4d" RADAR4D_SLURM_LOGS="$tmp/logs" bash "$source_dir/scripts/slurm/$script" "$@") ||
+    fail "$script failed"
+  # shellcheck disable=SC2086  # two job ids
+  set -- $ids
+  [ $# -eq 2 ] || fail "$script printed '$ids', not two job ids"
+  first_job=$1
+  second_job=$2
+}
 # shellcheck disable=SC2086
-ids=$(RADAR4D="$radar4d" RADAR4D_SLURM_LOGS="$tmp/logs" \
-  bash "$source_dir/scripts/slurm/submit_generate.sh" 4 "$tmp/slurm" $scenes -- "$@") ||
-  fail "submit_generate.sh failed"
-# shellcheck disable=SC2086  # two job ids
-set -- $ids
-[ $# -eq 2 ] || fail "submit_generate.sh printed '$ids', not two job ids"
-array_job=$1
-merge_job=$2
+submit submit_generate.sh 4 "$tmp/slurm" $scenes -- "$@"
+array_job=$first_job
+merge_job=$second_job
 jobs="$array_job $merge_job"
 say "submitted array job $array_job (4 shards) and merge job $merge_job"
 
@@ -261,14 +269,9 @@ sweep="$tmp/two_points.yaml"
 printf 'version: 1\nbase: %s\nframes: 6\nvary:\n  - key: people[0].position_m[0]\n    values: [6, 12]\n    label: distance_m\n' \
   "$source_dir/scenes/tent_dust_stand_clear.yaml" >"$sweep"
 checkpoint="$source_dir/assets/models/default/model.ckpt"
-ids=$(RADAR4D="$radar4d" RADAR4D_SLURM_LOGS="$tmp/logs" \
-  bash "$source_dir/scripts/slurm/submit_stress.sh" 2 "$sweep" "$checkpoint" "$tmp/stress" -- --threads 1) ||
-  fail "submit_stress.sh failed"
-# shellcheck disable=SC2086  # two job ids
-set -- $ids
-[ $# -eq 2 ] || fail "submit_stress.sh printed '$ids', not two job ids"
-stress_job=$1
-report_job=$2
+submit submit_stress.sh 2 "$sweep" "$checkpoint" "$tmp/stress" -- --threads 1
+stress_job=$first_job
+report_job=$second_job
 jobs="$jobs $stress_job $report_job"
 say "submitted stress array job $stress_job (2 points) and report job $report_job"
 wait_for_jobs "$stress_job,$report_job"
