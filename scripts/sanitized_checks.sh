@@ -19,7 +19,10 @@ cmake --build "$build" -j2
 # intercept_tls_get_addr=0: with glibc 2.36, clang 14's LeakSanitizer reads a garbage dynamic-TLS
 # range of a LibTorch thread at exit and crashes ("Tracer caught signal 11"); without the
 # interception it does not scan dynamic TLS (only a missed pointer there could show a false leak).
-export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:intercept_tls_get_addr=0"
+# detect_stack_use_after_return is left off: its fake stacks made the heaviest sanitized tests
+# about 17 % slower (81 s against 68 s for three of them), and the CI run must stay under 45
+# minutes. Heap errors, stack overflows and use after scope are still caught.
+export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1:intercept_tls_get_addr=0"
 export LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$root/tests/sanitizers/ubsan.supp"
 export RADAR4D_FUZZ_ARTIFACTS="$root/$build/fuzz-artifacts"

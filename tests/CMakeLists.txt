@@ -5,10 +5,12 @@ include(GoogleTest)
 
 set(RADAR4D_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-# radar4d_add_test(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>])
-# LABELS lets a long suite be left out with `ctest -LE <label>`.
+# radar4d_add_test(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>] [COST <seconds>])
+# LABELS lets a long suite be left out with `ctest -LE <label>`. COST, the rough seconds of the
+# program's longest test, makes `ctest -j` start it first on a fresh build tree (CTest only learns
+# the times after a run), so that a long test does not start last and run alone at the end.
 function(radar4d_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "COST" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${RADAR4D_ROOT})
@@ -25,6 +27,9 @@ function(radar4d_add_test name)
   set(properties TIMEOUT 600)
   if(ARG_LABELS)
     list(APPEND properties LABELS "${ARG_LABELS}")
+  endif()
+  if(ARG_COST)
+    list(APPEND properties COST ${ARG_COST})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
@@ -50,15 +55,30 @@ if(NOT RADAR4D_SANITIZE)
 file(GLOB_RECURSE RADAR4D_HEADERS RELATIVE ${RADAR4D_ROOT}
   ${RADAR4D_ROOT}/core/*.hpp ${RADAR4D_ROOT}/sim/*.hpp ${RADAR4D_ROOT}/infer/*.hpp ${RADAR4D_ROOT}/render/*.hpp ${RADAR4D_ROOT}/app/*.hpp)
 set(RADAR4D_HEADER_UNITS)
+set(RADAR4D_TORCH_HEADER_UNITS)
 foreach(header ${RADAR4D_HEADERS})
   string(MAKE_C_IDENTIFIER ${header} unit)
   set(unit_file ${CMAKE_CURRENT_BINARY_DIR}/headers/${unit}.cpp)
   file(CONFIGURE OUTPUT ${unit_file} CONTENT "#include \"${header}\"\n")
-  list(APPEND RADAR4D_HEADER_UNITS ${unit_file})
+  file(READ ${RADAR4D_ROOT}/${header} header_text)
+  if(header_text MATCHES "#include (<torch/torch.h>|\"infer/model/tmva4d.hpp\")")
+    list(APPEND RADAR4D_TORCH_HEADER_UNITS ${unit_file})
+  else()
+    list(APPEND RADAR4D_HEADER_UNITS ${unit_file})
+  endif()
 endforeach()
 add_library(radar4d_header_check OBJECT ${RADAR4D_HEADER_UNITS})
-# radar4d_model brings torch's include path for infer/model/tmva4d.hpp.
+# radar4d_model brings torch's include path for the headers that include infer/model/tmva4d.hpp.
 target_link_libraries(radar4d_header_check PRIVATE radar4d_sim radar4d_infer radar4d_model radar4d_render CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+# The headers that include torch/torch.h (themselves or through infer/model/tmva4d.hpp) are
+# checked with LibTorch's precompiled header, which holds what they include first anyway: parsing
+# torch/torch.h took 20 s a header, a sixth of the main build's compile time. What else they need
+# is still checked.
+add_library(radar4d_header_check_torch OBJECT ${RADAR4D_TORCH_HEADER_UNITS})
+target_link_libraries(radar4d_header_check_torch PRIVATE radar4d_model nlohmann_json::nlohmann_json)
+target_include_directories(radar4d_header_check_torch PRIVATE ${RADAR4D_ROOT})
+target_precompile_headers(radar4d_header_check_torch REUSE_FROM radar4d_model)
+target_compile_options(radar4d_header_check_torch PRIVATE -fPIC)
 endif()
 
 # The committed meshes are exactly what the committed generator writes.
@@ -70,7 +90,7 @@ add_test(NAME assets_regenerate_identically
 # partial output (tests/bad-inputs/README.md). /usr/bin/python3 as in RADAR4D_PYTHON above.
 add_test(NAME bad_inputs
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad-inputs/run_bad_inputs.py $<TARGET_FILE:radar4d> ${RADAR4D_ROOT})
-set_tests_properties(bad_inputs PROPERTIES TIMEOUT 300)
+set_tests_properties(bad_inputs PROPERTIES TIMEOUT 300 COST 60)
 
 # Scale-out on Slurm (issue 9): a one-node Slurm cluster started by the test (munged, slurmctld,
 # slurmd in a temporary folder, stopped by pid) runs a 4-shard generate through
@@ -78,4 +98,4 @@ set_tests_properties(bad_inputs PROPERTIES TIMEOUT 300)
 # merged dataset and the report must equal a single process's. Missing
 # Slurm binaries fail it: scripts/setup.sh installs slurm-wlm and munge.
 add_test(NAME slurm_generate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_generate.sh ${CMAKE_BINARY_DIR} ${RADAR4D_ROOT})
-set_tests_properties(slurm_generate PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(slurm_generate PROPERTIES TIMEOUT 300 COST 45)

@@ -6,10 +6,10 @@ set(CMAKE_GTEST_DISCOVER_TESTS_DISCOVERY_MODE PRE_TEST)
 radar4d_add_test(test_bad_scenes SOURCES test_bad_scenes.cpp)
 add_dependencies(test_bad_scenes radar4d)
 
-radar4d_add_test(test_determinism SOURCES test_determinism.cpp)
+radar4d_add_test(test_determinism SOURCES test_determinism.cpp COST 25)
 add_dependencies(test_determinism radar4d)
 
-radar4d_add_test(test_cli SOURCES test_cli.cpp)
+radar4d_add_test(test_cli SOURCES test_cli.cpp COST 30)
 add_dependencies(test_cli radar4d)
 
 radar4d_add_test(test_scene_library SOURCES test_scene_library.cpp LIBS radar4d_sim)
@@ -18,27 +18,27 @@ add_dependencies(test_scene_library radar4d)
 radar4d_add_test(test_simulate_labels SOURCES test_simulate_labels.cpp LIBS radar4d_infer)
 add_dependencies(test_simulate_labels radar4d)
 
-radar4d_add_test(test_golden_cli SOURCES test_golden_cli.cpp LIBS nlohmann_json::nlohmann_json)
+radar4d_add_test(test_golden_cli SOURCES test_golden_cli.cpp LIBS nlohmann_json::nlohmann_json COST 10)
 add_dependencies(test_golden_cli radar4d)
 
 radar4d_add_test(test_simulate_images SOURCES test_simulate_images.cpp LIBS radar4d_infer nlohmann_json::nlohmann_json)
 add_dependencies(test_simulate_images radar4d)
 
 # generate and project end to end (NumPy checks the dataset; shards, resume, recorded layouts).
-radar4d_add_test(test_generate SOURCES test_generate.cpp LIBS radar4d_infer GTest::gmock)
+radar4d_add_test(test_generate SOURCES test_generate.cpp LIBS radar4d_infer GTest::gmock COST 20)
 add_dependencies(test_generate radar4d)
 # ROS 1 bags end to end (issue 10): simulate --rosbag read by python3-rosbag against the run's
 # PCDs, extract and project round trips to generate's heatmaps, compression, determinism.
-radar4d_add_test(test_rosbag SOURCES test_rosbag.cpp LIBS GTest::gmock)
+radar4d_add_test(test_rosbag SOURCES test_rosbag.cpp LIBS GTest::gmock COST 16)
 add_dependencies(test_rosbag radar4d)
 # train, eval and infer end to end: the acceptance run (CNN-3 at width 1/8 reaches person Dice
 # 0.9 on a 20-frame dataset), metrics, predictions NumPy reads, determinism, resume, bad input.
 # Label `training` to leave it out (ctest -LE training); it runs by default.
 radar4d_add_test(test_train_eval_infer SOURCES test_train_eval_infer.cpp LIBS nlohmann_json::nlohmann_json GTest::gmock
-                 LABELS training)
+                 LABELS training COST 150)
 add_dependencies(test_train_eval_infer radar4d)
 # radar4d run end to end with a checkpoint trained in the test (label training, as above).
-radar4d_add_test(test_run SOURCES test_run.cpp LIBS radar4d_infer nlohmann_json::nlohmann_json GTest::gmock LABELS training)
+radar4d_add_test(test_run SOURCES test_run.cpp LIBS radar4d_infer nlohmann_json::nlohmann_json GTest::gmock LABELS training COST 55)
 add_dependencies(test_run radar4d)
 
 # The infer-only configuration (RADAR4D_INFER_ONLY): it configures with the full build's other
@@ -62,6 +62,6 @@ endif()
 # fails writes to regular files with ENOSPC after a byte budget (tests/faults/fail_writes.cpp).
 add_library(radar4d_fail_writes SHARED ${CMAKE_CURRENT_SOURCE_DIR}/../faults/fail_writes.cpp)
 target_link_libraries(radar4d_fail_writes PRIVATE ${CMAKE_DL_LIBS})
-radar4d_add_test(test_faults SOURCES ../faults/test_faults.cpp LIBS GTest::gmock LABELS training)
+radar4d_add_test(test_faults SOURCES ../faults/test_faults.cpp LIBS GTest::gmock LABELS training COST 20)
 target_compile_definitions(test_faults PRIVATE RADAR4D_FAIL_WRITES_LIBRARY="$<TARGET_FILE:radar4d_fail_writes>")
 add_dependencies(test_faults radar4d radar4d_fail_writes)
