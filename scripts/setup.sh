@@ -57,6 +57,8 @@ fi
 echo "setup: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# --force-unsafe-io: dpkg skips its fsync of every file it unpacks (gigabytes here: LibTorch,
+# clang, PCL), time CI pays on every fresh machine; after a crash mid-install, rerun the script.
+$SUDO apt-get install -y -qq --no-install-recommends -o Dpkg::Options::=--force-unsafe-io "${missing[@]}"
 check_slurm_binaries
 echo "setup: done"

@@ -19,6 +19,10 @@ function(radar4d_add_test name)
     target_precompile_headers(${name} REUSE_FROM radar4d_model)
     target_compile_options(${name} PRIVATE -fPIC)
   endif()
+  if(RADAR4D_SANITIZE)
+    # A test may do less of what only the main build's figures need (test_train_eval_infer.cpp).
+    target_compile_definitions(${name} PRIVATE RADAR4D_SANITIZED_TESTS)
+  endif()
   target_compile_definitions(${name} PRIVATE
     RADAR4D_TEST_DATA_DIR="${RADAR4D_TEST_DATA}"
     RADAR4D_BINARY="$<TARGET_FILE:radar4d>"
@@ -97,5 +101,10 @@ set_tests_properties(bad_inputs PROPERTIES TIMEOUT 300 COST 60)
 # scripts/slurm/submit_generate.sh and a two-point stress sweep through submit_stress.sh; the
 # merged dataset and the report must equal a single process's. Missing
 # Slurm binaries fail it: scripts/setup.sh installs slurm-wlm and munge.
-add_test(NAME slurm_generate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_generate.sh ${CMAKE_BINARY_DIR} ${RADAR4D_ROOT})
-set_tests_properties(slurm_generate PROPERTIES TIMEOUT 300 COST 45)
+# The main build runs it: what it adds to the sanitized run is the scripts and the cluster, while
+# the commands it submits (generate --shard, --merge, stress --point, --report) are sanitized by
+# the Generate and RunCommand tests.
+if(NOT RADAR4D_SANITIZE)
+  add_test(NAME slurm_generate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_generate.sh ${CMAKE_BINARY_DIR} ${RADAR4D_ROOT})
+  set_tests_properties(slurm_generate PROPERTIES TIMEOUT 300 COST 45)
+endif()

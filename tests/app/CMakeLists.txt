@@ -50,6 +50,7 @@ add_dependencies(test_run radar4d)
 if(NOT RADAR4D_SANITIZE)
   add_test(NAME infer_only_build
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_infer_only_build.sh ${RADAR4D_ROOT} ${CMAKE_BINARY_DIR}/infer-only-quick)
+  set_tests_properties(infer_only_build PROPERTIES COST 30)
 endif()
 if(RADAR4D_SLOW_TESTS)
   add_test(NAME infer_only_build_full

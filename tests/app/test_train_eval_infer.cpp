@@ -28,9 +28,18 @@ const fs::path kPredictionChecker = fs::path(RADAR4D_SOURCE_DIR) / "tests/app/ch
 // is on CPU time and a second thread buys less than it costs. Flips are off: 18 samples of one
 // standing person leave nothing for mirrors to teach. Its CPU time (95–125 s measured) is printed,
 // not asserted: tests never assert timings.
+//
+// The sanitized build (RADAR4D_SANITIZE) runs these commands to find memory errors and undefined
+// behaviour, not to measure how well 14 epochs train: there it trains 2 epochs (the same code,
+// 18 steps instead of 126, validating every 9) and leaves the Dice bound to the main build.
+#ifdef RADAR4D_SANITIZED_TESTS
+constexpr bool kFullTraining = false;
+#else
+constexpr bool kFullTraining = true;
+#endif
 const std::string kAcceptanceOptions =
-    "--model tmva4d-cnn-3 --width 0.125 --epochs 14 --batch 2 --lr 1e-2 --lr-decay 0.8 --lr-decay-epochs 2 "
-    "--loss wce_w10sdice --flips none --val-every 42 --seed 1 --threads 1";
+    std::string("--model tmva4d-cnn-3 --width 0.125 --batch 2 --lr 1e-2 --lr-decay 0.8 --lr-decay-epochs 2 ") +
+    "--loss wce_w10sdice --flips none --seed 1 --threads 1 " + (kFullTraining ? "--epochs 14 --val-every 42" : "--epochs 2 --val-every 9");
 // A few steps of a small run, for the determinism, resume and option tests.
 std::string short_options(const std::string& learning_rate = "1e-3") {
   return "--model tmva4d-cnn-3 --width 0.0625 --batch 2 --seed 5 --threads 1 --lr " + learning_rate;
@@ -127,7 +136,7 @@ void AcceptanceRun::check_person_dice_on_the_training_set() const {
   std::printf("[ acceptance ] person Dice on Train %.4f (IoU %.4f, precision %.4f, recall %.4f) after %.1f s of CPU time\n",
               dice, metrics.at("person").at("iou").get<double>(), metrics.at("person").at("precision").get<double>(),
               metrics.at("person").at("recall").get<double>(), cpu_s_);
-  EXPECT_GE(dice, 0.9) << eval.out;
+  if (kFullTraining) EXPECT_GE(dice, 0.9) << eval.out;
   EXPECT_EQ(metrics.at("frames"), 18);
 }
 
