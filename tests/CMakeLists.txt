@@ -5,12 +5,17 @@ include(GoogleTest)
 
 set(RADAR4D_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-# radar4d_add_test(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>] [COST <seconds>])
+# radar4d_add_test(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>] [COST <seconds>]
+#                  [SHARED_FIXTURE])
 # LABELS lets a long suite be left out with `ctest -LE <label>`. COST, the rough seconds of the
 # program's longest test, makes `ctest -j` start it first on a fresh build tree (CTest only learns
 # the times after a run), so that a long test does not start last and run alone at the end.
+# SHARED_FIXTURE: the program's SharedFixture.* cases make, once per ctest run, what its other
+# cases share (each case is a process of its own), into the folder RADAR4D_SHARED_FIXTURE_DIR
+# names; they are a CTest fixture that the other cases require, registered here rather than
+# discovered.
 function(radar4d_add_test name)
-  cmake_parse_arguments(ARG "" "COST" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SHARED_FIXTURE" "COST" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${RADAR4D_ROOT})
@@ -35,7 +40,15 @@ function(radar4d_add_test name)
   if(ARG_COST)
     list(APPEND properties COST ${ARG_COST})
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+  set(discovery_filter)
+  if(ARG_SHARED_FIXTURE)
+    set(fixture_environment RADAR4D_SHARED_FIXTURE_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}-shared-fixture)
+    add_test(NAME ${name}.SharedFixture COMMAND ${name} --gtest_filter=SharedFixture.*)
+    set_tests_properties(${name}.SharedFixture PROPERTIES ${properties} FIXTURES_SETUP ${name} ENVIRONMENT ${fixture_environment})
+    list(APPEND properties FIXTURES_REQUIRED ${name} ENVIRONMENT ${fixture_environment})
+    set(discovery_filter TEST_FILTER -SharedFixture.*)
+  endif()
+  gtest_discover_tests(${name} ${discovery_filter} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
 add_subdirectory(core)

@@ -38,7 +38,8 @@ radar4d_add_test(test_train_eval_infer SOURCES test_train_eval_infer.cpp LIBS nl
                  LABELS training COST 150)
 add_dependencies(test_train_eval_infer radar4d)
 # radar4d run end to end with a checkpoint trained in the test (label training, as above).
-radar4d_add_test(test_run SOURCES test_run.cpp LIBS radar4d_infer nlohmann_json::nlohmann_json GTest::gmock LABELS training COST 55)
+radar4d_add_test(test_run SOURCES test_run.cpp LIBS radar4d_infer nlohmann_json::nlohmann_json GTest::gmock LABELS training COST 55
+                 SHARED_FIXTURE)
 add_dependencies(test_run radar4d)
 
 # The infer-only configuration (RADAR4D_INFER_ONLY): it configures with the full build's other

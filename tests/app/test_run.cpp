@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
 #include <regex>
 
 #include "infer/io/png_codec.hpp"
@@ -24,36 +25,63 @@ nlohmann::json read_json(const fs::path& file) { return nlohmann::json::parse(re
 
 // A five-frame Dataset4d of kScene and a TMVA4D-CNN-3 (T = 3) trained on it for a few steps:
 // with the weighted cross-entropy it marks some pixels person, right and wrong (seed 3: person
-// Dice 0.13), so the scoring below compares something.
+// Dice 0.13), so the scoring below compares something. Written into `root`.
+CommandResult make_dataset_and_checkpoint(const fs::path& root) {
+  CommandResult result = run_radar4d("generate " + quote(kScene) + " --frames 5 --split-ratios 1,0,0 --threads 2 --out " +
+                                         quote(root / "dataset"),
+                                     300);
+  if (result.exit_code != 0) return result;
+  return run_radar4d("train " + quote(root / "dataset") +
+                         " --model tmva4d-cnn-3 --width 0.0625 --batch 3 --lr 1e-2 --loss wce --max-steps 3 --seed 3 --threads 2 "
+                         "--out " + quote(root / "train"),
+                     300);
+}
+
+// ctest runs each test case in a process of its own; the dataset and checkpoint are made once per
+// ctest run by SharedFixture.MakesTheDatasetAndCheckpoint, a CTest fixture of the other cases
+// (tests/app/CMakeLists.txt), into RADAR4D_SHARED_FIXTURE_DIR. Run outside ctest (no such folder),
+// the suite makes its own.
+const char* shared_fixture_dir() { return std::getenv("RADAR4D_SHARED_FIXTURE_DIR"); }
+
+TEST(SharedFixture, MakesTheDatasetAndCheckpoint) {
+  if (shared_fixture_dir() == nullptr) GTEST_SKIP() << "RADAR4D_SHARED_FIXTURE_DIR is not set (ctest sets it)";
+  const fs::path root = shared_fixture_dir();
+  fs::remove_all(root);
+  const CommandResult made = make_dataset_and_checkpoint(root);
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+}
+
 class RunCommand : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
+    if (shared_fixture_dir() != nullptr && fs::is_regular_file(fs::path(shared_fixture_dir()) / "train" / "last.ckpt")) {
+      root_ = new fs::path(shared_fixture_dir());
+      setup_ = new CommandResult{0, "", ""};
+      return;
+    }
     tmp_ = new TempDir();
-    setup_ = new CommandResult(run_radar4d("generate " + quote(kScene) + " --frames 5 --split-ratios 1,0,0 --threads 2 --out " +
-                                               quote(dataset()),
-                                           300));
-    if (setup_->exit_code != 0) return;
-    *setup_ = run_radar4d("train " + quote(dataset()) +
-                              " --model tmva4d-cnn-3 --width 0.0625 --batch 3 --lr 1e-2 --loss wce --max-steps 3 --seed 3 --threads 2 "
-                              "--out " + quote(tmp_->path() / "train"),
-                          300);
+    root_ = new fs::path(tmp_->path());
+    setup_ = new CommandResult(make_dataset_and_checkpoint(*root_));
   }
   static void TearDownTestSuite() {
     delete setup_;
+    delete root_;
     delete tmp_;
   }
   void SetUp() override { ASSERT_EQ(setup_->exit_code, 0) << setup_->err; }
-  static fs::path dataset() { return tmp_->path() / "dataset"; }
-  static fs::path checkpoint() { return tmp_->path() / "train" / "last.ckpt"; }
+  static fs::path dataset() { return *root_ / "dataset"; }
+  static fs::path checkpoint() { return *root_ / "train" / "last.ckpt"; }
   static std::string run_args(const fs::path& out, int frames) {
     return "run " + quote(kScene) + " --frames " + std::to_string(frames) + " --checkpoint " + quote(checkpoint()) +
            " --threads 2 --out " + quote(out);
   }
 
-  static TempDir* tmp_;
+  static TempDir* tmp_;        // only when the suite makes its own dataset and checkpoint
+  static fs::path* root_;
   static CommandResult* setup_;
 };
 TempDir* RunCommand::tmp_ = nullptr;
+fs::path* RunCommand::root_ = nullptr;
 CommandResult* RunCommand::setup_ = nullptr;
 
 TEST_F(RunCommand, WritesFramesPredictionsMetricsAndStripAndScoresAsNumPyDoes) {
