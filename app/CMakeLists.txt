@@ -61,7 +61,7 @@ else()
     stress_command.cpp
   )
   # The source tree is the last place the built-in scene and the shipped model are looked for.
-  # (Its own definition keeps it out of the precompiled header below, which clang would refuse.)
+  # With a definition of its own, it is compiled without the precompiled header below.
   set_source_files_properties(data_paths.cpp PROPERTIES COMPILE_DEFINITIONS RADAR4D_SOURCE_ROOT="${RADAR4D_ROOT}"
                               SKIP_PRECOMPILE_HEADERS ON)
   target_link_libraries(radar4d PRIVATE radar4d_sim radar4d_infer radar4d_render radar4d_golden radar4d_networks_api CLI11::CLI11 radar4d_logging nlohmann_json::nlohmann_json TBB::tbb
@@ -69,8 +69,8 @@ else()
   target_precompile_headers(radar4d PRIVATE <Eigen/Geometry> <opencv2/core.hpp>)
 endif()
 # The library headers every command includes, parsed once for all of them: CLI11, spdlog and
-# nlohmann::json (with Eigen and OpenCV's core, through sim/ and render/, above) took about 10 s of
-# each unit's compile.
+# nlohmann::json (with Eigen and OpenCV's core, through sim/ and render/, above). Measured on
+# run_command.cpp: 14.4 s against 16.7 s (the rest of a unit's time is code generation).
 target_precompile_headers(radar4d PRIVATE <CLI/CLI.hpp> <spdlog/spdlog.h> <nlohmann/json.hpp> <filesystem> <string> <vector>)
 # The binary sits at the top of the build tree, where the README and the tests call it.
 set_target_properties(radar4d PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -89,7 +89,7 @@ add_library(radar4d_header_check OBJECT ${RADAR4D_HEADER_UNITS})
 target_link_libraries(radar4d_header_check PRIVATE radar4d_sim radar4d_infer radar4d_model radar4d_render CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
 # The headers that include torch/torch.h (themselves or through infer/model/tmva4d.hpp) are
 # checked with LibTorch's precompiled header, which holds what they include first anyway: parsing
-# torch/torch.h took 20 s a header, a sixth of the main build's compile time. What else they need
+# torch/torch.h took 20 s a header, 103 s of the main build's 1,700 s of compile time. What else they need
 # is still checked.
 add_library(radar4d_header_check_torch OBJECT ${RADAR4D_TORCH_HEADER_UNITS})
 target_link_libraries(radar4d_header_check_torch PRIVATE radar4d_model nlohmann_json::nlohmann_json)
