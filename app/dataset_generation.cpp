@@ -44,6 +44,23 @@ struct PlannedSequence {
   std::string scene_digest;
 };
 
+// True when `root` holds nothing but another run's setup in flight: the bookkeeping folder with
+// only temporaries in it (a shard that has made the folder and not yet committed the plan).
+// Shards of a Slurm array start together, so one shard may see this; it is not a foreign folder.
+bool holds_only_setup_in_flight(const infer::Dataset4dPaths& paths, const fs::path& root) {
+  std::error_code ec;
+  for (auto it = fs::directory_iterator(root, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    if (it->path() != paths.bookkeeping_folder()) return false;
+  }
+  if (ec) return false;
+  for (auto it = fs::directory_iterator(paths.bookkeeping_folder(), ec); !ec && it != fs::directory_iterator();
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (!(name.size() > 5 && name.front() == '.' && name.ends_with(".tmp"))) return false;
+  }
+  return !ec || ec == std::errc::no_such_file_or_directory;
+}
+
 std::string hex_digest(std::string_view text) {
   char out[17];
   std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(fnv1a64(text)));
@@ -297,18 +314,26 @@ int generate_dataset(const GenerateRequest& request) {
   const fs::path root = request.out / infer::kDataset4dFolder;
   const infer::Dataset4dPaths paths(root);
   std::error_code ec;
-  if (fs::exists(paths.plan_file(), ec)) {
+  const auto check_plan = [&] {
     if (infer::read_json_file(paths.plan_file()) != json::parse(plan.dump())) {
       throw UsageError(root.string() + " holds a dataset made from other scenes or options; choose another --out");
     }
-  } else if (fs::exists(root, ec) && !fs::is_empty(root, ec)) {
-    throw UsageError(root.string() + " is not empty and holds no radar4d dataset plan; choose another --out");
+  };
+  if (fs::exists(paths.plan_file(), ec)) {
+    check_plan();
+  } else if (fs::exists(root, ec) && !fs::is_empty(root, ec) && !holds_only_setup_in_flight(paths, root)) {
+    // A shard started together with this one may have committed its plan (and begun frames)
+    // between the two looks; the plan decides then.
+    if (!fs::exists(paths.plan_file(), ec)) {
+      throw UsageError(root.string() + " is not empty and holds no radar4d dataset plan; choose another --out");
+    }
+    check_plan();
   }
   fs::create_directories(paths.bookkeeping_folder(), ec);
   if (ec) throw UsageError("cannot create output folder " + root.string() + ": " + ec.message());
   {
     // Probe: an output folder we cannot write into fails here, before any frame work.
-    const fs::path probe = paths.bookkeeping_folder() / ".write-probe.tmp";
+    const fs::path probe = paths.bookkeeping_folder() / (".write-probe." + std::to_string(::getpid()) + ".tmp");
     std::ofstream test(probe);
     if (!test) throw UsageError("cannot write into output folder " + root.string());
     test.close();

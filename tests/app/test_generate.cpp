@@ -131,6 +131,34 @@ TEST_F(Generate, OtherScenesIntoTheSameFolderAreRefused) {
   EXPECT_THAT(other.err, HasSubstr("other scenes or options"));
 }
 
+// Shards of a Slurm array start together: one may find the folder another has just made, holding
+// only that shard's temporaries (CI once caught a shard refusing it). That is accepted; a folder
+// with anything else in it and no plan is still refused.
+TEST(GenerateInput, AnotherShardsSetupInFlightIsAcceptedAndAForeignFolderRefused) {
+  TempDir tmp;
+  const std::string scene = quote(kScenes / "yard_demo.yaml") + " --frames 1 --threads 1";
+  const fs::path in_flight = tmp / "in_flight";
+  write_text(in_flight / "Dataset4d" / ".radar4d" / ".plan.json.4242.tmp", "{\"half\": ");
+  write_text(in_flight / "Dataset4d" / ".radar4d" / ".write-probe.4243.tmp", "");
+  const CommandResult accepted = run_radar4d("generate " + scene + " --shard 1/2 --out " + quote(in_flight));
+  EXPECT_EQ(accepted.exit_code, 0) << accepted.err;
+  EXPECT_TRUE(fs::is_regular_file(in_flight / "Dataset4d" / ".radar4d" / "plan.json"));
+
+  const fs::path empty_bookkeeping = tmp / "empty_bookkeeping";
+  fs::create_directories(empty_bookkeeping / "Dataset4d" / ".radar4d");
+  const CommandResult also = run_radar4d("generate " + scene + " --out " + quote(empty_bookkeeping));
+  EXPECT_EQ(also.exit_code, 0) << also.err;
+
+  for (const fs::path& foreign : {fs::path("Dataset4d") / "notes.txt", fs::path("Dataset4d") / ".radar4d" / "plan.old"}) {
+    const fs::path out = tmp / ("foreign_" + foreign.filename().string());
+    write_text(out / foreign, "someone else's\n");
+    const CommandResult refused = run_radar4d("generate " + scene + " --shard 1/2 --out " + quote(out));
+    EXPECT_EQ(refused.exit_code, 2) << foreign;
+    EXPECT_THAT(refused.err, HasSubstr("holds no radar4d dataset plan")) << foreign;
+    EXPECT_FALSE(fs::exists(out / "Dataset4d" / ".radar4d" / "plan.json")) << foreign;
+  }
+}
+
 // Recorded sequences in each of the three layouts, made from `simulate` output of the reference's
 // first scene, projected with the reference's statistics, give its heatmaps byte for byte.
 TEST_F(Generate, RecordedLayoutsGiveTheSyntheticHeatmaps) {
