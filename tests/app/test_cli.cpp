@@ -54,18 +54,19 @@ TEST(Cli, ProgressBarOnATerminalAndLogLinesOtherwise) {
   TempDir dir;
   // script(1) runs the command on a pseudo-terminal.
   const CommandResult tty = run_command("script -qec \"" + std::string(RADAR4D_BINARY) + " simulate " + kYard.string() +
-                                        " --frames 12 --out " + (dir / "tty").string() + "\" /dev/null");
+                                        " --frames 4 --out " + (dir / "tty").string() + "\" /dev/null");
   ASSERT_EQ(tty.exit_code, 0) << tty.out << tty.err;
   EXPECT_NE(tty.out.find("simulate ["), std::string::npos) << tty.out;
-  EXPECT_NE(tty.out.find("12/12 frames"), std::string::npos) << tty.out;
+  EXPECT_NE(tty.out.find("4/4 frames"), std::string::npos) << tty.out;
   EXPECT_NE(tty.out.find('\r'), std::string::npos);
 
-  const CommandResult piped = run_radar4d("simulate " + quote(kYard) + " --frames 12 --out " + quote(dir / "pipe"));
+  const CommandResult piped = run_radar4d("simulate " + quote(kYard) + " --frames 4 --out " + quote(dir / "pipe"));
   ASSERT_EQ(piped.exit_code, 0) << piped.err;
   EXPECT_EQ(piped.err.find('\r'), std::string::npos);
   EXPECT_EQ(piped.err.find("simulate ["), std::string::npos);
-  EXPECT_NE(piped.err.find("simulate: 6/12 frames"), std::string::npos) << piped.err;
-  EXPECT_NE(piped.err.find("wrote 12 frames"), std::string::npos) << piped.err;
+  // Log lines at each tenth passed: 1/4, 2/4 and 3/4 (the last is the summary line instead).
+  EXPECT_NE(piped.err.find("simulate: 2/4 frames"), std::string::npos) << piped.err;
+  EXPECT_NE(piped.err.find("wrote 4 frames"), std::string::npos) << piped.err;
 }
 
 }  // namespace
