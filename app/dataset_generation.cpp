@@ -55,8 +55,7 @@ bool holds_only_setup_in_flight(const infer::Dataset4dPaths& paths, const fs::pa
   if (ec) return false;
   for (auto it = fs::directory_iterator(paths.bookkeeping_folder(), ec); !ec && it != fs::directory_iterator();
        it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (!(name.size() > 5 && name.front() == '.' && name.ends_with(".tmp"))) return false;
+    if (!is_temporary_path(it->path())) return false;
   }
   return !ec || ec == std::errc::no_such_file_or_directory;
 }

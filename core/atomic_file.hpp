@@ -18,6 +18,14 @@ inline std::filesystem::path temporary_path_for(const std::filesystem::path& tar
   return target.parent_path() / ("." + target.filename().string() + ".tmp");
 }
 
+// True for a name of that form (".<name>.tmp", also with a process's own suffix such as
+// ".plan.json.<pid>.tmp"): a file in flight, or left by a killed run.
+inline bool is_temporary_path(const std::filesystem::path& file) {
+  const std::string name = file.filename().string();
+  // (No ends_with: app/rosbag_io.cpp includes this header as C++17, for the ROS headers.)
+  return name.size() > 5 && name.front() == '.' && name.compare(name.size() - 4, 4, ".tmp") == 0;
+}
+
 // Renames a finished temporary file onto its target (atomic on POSIX within one filesystem).
 inline void commit_temporary(const std::filesystem::path& temporary,
                              const std::filesystem::path& target) {

@@ -383,8 +383,7 @@ void remove_stale_temporaries(const fs::path& root) {
   std::vector<fs::path> stale;
   for (auto it = fs::recursive_directory_iterator(root, ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (it->is_regular_file(ec) && name.size() > 5 && name.front() == '.' && name.ends_with(".tmp")) {
+    if (it->is_regular_file(ec) && is_temporary_path(it->path())) {
       stale.push_back(it->path());
     }
   }
