@@ -118,14 +118,17 @@ ordered_json plan_json(const GenerateRequest& request, const std::vector<Planned
                                 {"seed", s.scene->seed},
                                 {"tags", tags}});
   }
-  return ordered_json{{"version", kPlanVersion},
-                      {"realization", std::string(infer::to_string(request.realization))},
-                      {"split_seed", request.split_seed},
-                      {"split_ratios", ordered_json{{"Train", request.ratios.train},
-                                                    {"Validation", request.ratios.validation},
-                                                    {"Test", request.ratios.test}}},
-                      {"point_stats", infer::pcd_stats_json(stats, fixed_from)},
-                      {"sequences", list}};
+  ordered_json plan{{"version", kPlanVersion},
+                    {"realization", std::string(infer::to_string(request.realization))},
+                    {"split_seed", request.split_seed},
+                    {"split_ratios", ordered_json{{"Train", request.ratios.train},
+                                                  {"Validation", request.ratios.validation},
+                                                  {"Test", request.ratios.test}}}};
+  // Only when asked for, so the plans of datasets made before stratification still match.
+  if (!request.stratify.empty()) plan["split_stratify"] = request.stratify;
+  plan["point_stats"] = infer::pcd_stats_json(stats, fixed_from);
+  plan["sequences"] = list;
+  return plan;
 }
 
 
@@ -144,7 +147,9 @@ infer::FinalizeOptions finalize_options_from_plan(const json& plan, const std::s
     ratios.train = plan.at("split_ratios").at("Train").get<double>();
     ratios.validation = plan.at("split_ratios").at("Validation").get<double>();
     ratios.test = plan.at("split_ratios").at("Test").get<double>();
-    options.splits = infer::assign_splits(options.sequences, ratios, plan.at("split_seed").get<std::uint64_t>());
+    std::vector<std::string> stratify;
+    if (plan.contains("split_stratify")) stratify = plan.at("split_stratify").get<std::vector<std::string>>();
+    options.splits = infer::assign_splits(options.sequences, ratios, plan.at("split_seed").get<std::uint64_t>(), stratify);
     options.point_stats = infer::point_statistics_from_json(plan.at("point_stats"), plan_file);
     if (plan.at("point_stats").contains("fixed_from")) {
       options.stats_fixed_from = plan.at("point_stats").at("fixed_from").get<std::string>();
@@ -153,6 +158,7 @@ infer::FinalizeOptions finalize_options_from_plan(const json& plan, const std::s
                                       {"realization", plan.at("realization")},
                                       {"split_seed", plan.at("split_seed")},
                                       {"split_ratios", plan.at("split_ratios")}};
+    if (!stratify.empty()) options.provenance["split_stratify"] = stratify;
     return options;
   } catch (const json::exception& e) {
     throw InputError(plan_file, 0, std::string("not a dataset plan: ") + e.what());

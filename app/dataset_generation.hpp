@@ -26,6 +26,7 @@ struct GenerateRequest {
   std::uint64_t split_seed = 0;           // the order sequences are dealt into splits
   infer::Realization realization = infer::Realization::kMaxPower;
   infer::SplitRatios ratios;
+  std::vector<std::string> stratify;      // tags whose every value is spread over the splits
   int shard = 1;                          // this run makes share `shard` of `shard_count`
   int shard_count = 1;
   bool resume = false;                    // skip frames whose record exists

@@ -23,6 +23,7 @@ struct GenerateOptions {
   std::optional<std::uint64_t> split_seed;
   std::string realization = "max-power";
   std::string split_ratios = "0.563,0.165,0.272";
+  std::vector<std::string> stratify;
   std::string shard;
   std::string merge;
   bool resume = false;
@@ -55,6 +56,7 @@ int run_generate(const GenerateOptions& options) {
   if (!realization) throw UsageError("--realization: unknown '" + options.realization + "'");
   request.realization = *realization;
   request.ratios = parse_split_ratios(options.split_ratios);
+  request.stratify = options.stratify;
   if (!options.shard.empty()) std::tie(request.shard, request.shard_count) = parse_shard(options.shard);
   request.resume = options.resume;
   request.threads = options.threads;
@@ -77,6 +79,8 @@ Command add_generate_command(CLI::App& app) {
   cmd->add_option("--realization", options->realization, "Cell value: " + names)->capture_default_str();
   cmd->add_option("--split-ratios", options->split_ratios, "Train,Validation,Test fractions of the frames")
       ->capture_default_str();
+  cmd->add_option("--stratify", options->stratify,
+                  "Scene tags (e.g. action) whose every value is spread over the splits in the ratios, as far as its split groups allow");
   cmd->add_option("--shard", options->shard, "Make only share K of N of the frames (K/N); finish with --merge");
   cmd->add_flag("--resume", options->resume, "Skip frames a previous (interrupted) run finished");
   cmd->add_option("--merge", options->merge, "Write the indices and statistics of a dataset whose shards are all done");

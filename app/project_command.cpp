@@ -26,6 +26,7 @@ struct ProjectOptions {
   std::string realization = "max-power";
   std::string split_ratios = "0.563,0.165,0.272";
   std::uint64_t split_seed = 0;
+  std::vector<std::string> stratify;
   double reference_snr_db = 45.0;
   double power_offset_db = 0.0;
   std::function<void(BagExtractionRequest&)> bag_topics;
@@ -50,6 +51,7 @@ int run_project(const ProjectOptions& options) {
   request.realization = *realization;
   request.ratios = parse_split_ratios(options.split_ratios);
   request.split_seed = options.split_seed;
+  request.stratify = options.stratify;
   request.rcs.reference_snr_db = options.reference_snr_db;
   request.rcs.power_offset_db = options.power_offset_db;
   const infer::DatasetSummary summary = project_recorded_sequences(request);
@@ -78,6 +80,8 @@ Command add_project_command(CLI::App& app) {
   cmd->add_option("--realization", options->realization, "Cell value: " + names)->capture_default_str();
   cmd->add_option("--split-ratios", options->split_ratios, "Train,Validation,Test fractions of the frames")->capture_default_str();
   cmd->add_option("--split-seed", options->split_seed, "Seed of the sequence-to-split assignment")->capture_default_str();
+  cmd->add_option("--stratify", options->stratify,
+                  "Tags of seq_tags (e.g. environment) whose every value is spread over the splits in the ratios");
   cmd->add_option("--reference-snr-db", options->reference_snr_db,
                   "SNR of 1 m² at 10 m, to derive RCS for layouts without it")->capture_default_str();
   cmd->add_option("--power-offset-db", options->power_offset_db, "power = SNR + offset, to derive RCS")->capture_default_str();

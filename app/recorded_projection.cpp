@@ -171,13 +171,14 @@ infer::DatasetSummary project_recorded_sequences(const RecordedProjectionRequest
 
   infer::FinalizeOptions finalize;
   for (const infer::RecordedSequence& s : sequences) finalize.sequences.push_back({s.name, s.frames.size(), s.tags});
-  finalize.splits = infer::assign_splits(finalize.sequences, request.ratios, request.split_seed);
+  finalize.splits = infer::assign_splits(finalize.sequences, request.ratios, request.split_seed, request.stratify);
   finalize.point_stats = stats;
   finalize.provenance = nlohmann::ordered_json{{"command", request.command},
                                                {"source", request.pcd_dir.string()},
                                                {"realization", std::string(infer::to_string(request.realization))},
                                                {"stats", request.stats ? request.stats_source : "measured (two passes)"},
                                                {"split_seed", request.split_seed}};
+  if (!request.stratify.empty()) finalize.provenance["split_stratify"] = request.stratify;
   return infer::finalize_dataset(paths, finalize);
 }
 

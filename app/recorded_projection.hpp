@@ -32,6 +32,7 @@ struct RecordedProjectionRequest {
   infer::Realization realization = infer::Realization::kMaxPower;
   infer::SplitRatios ratios;
   std::uint64_t split_seed = 0;
+  std::vector<std::string> stratify;                 // tags spread over the splits (assign_splits)
   infer::RcsModel rcs;
   std::string command = "radar4d project";  // recorded in dataset_stats.json's "made_by"
 };

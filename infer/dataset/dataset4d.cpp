@@ -91,7 +91,7 @@ std::optional<Split> split_from_string(std::string_view name) {
 }
 
 std::map<std::string, Split> assign_splits(const std::vector<SequenceInfo>& sequences, const SplitRatios& ratios,
-                                           std::uint64_t seed) {
+                                           std::uint64_t seed, const std::vector<std::string>& stratify_tags) {
   const std::array<double, 3> share = {ratios.train, ratios.validation, ratios.test};
   double total = 0;
   for (double s : share) {
@@ -117,23 +117,42 @@ std::map<std::string, Split> assign_splits(const std::vector<SequenceInfo>& sequ
     return a.first != b.first ? a.first < b.first : a.second->first < b.second->first;
   });
 
+  // The stratum of a group: its first sequence's (by name) values of the stratify tags, joined
+  // by a separator no tag value holds. Without stratify tags every group is in one stratum, and
+  // the rule below is the plain one.
+  const auto stratum_of = [&](const Group& g) {
+    const SequenceInfo* first = *std::min_element(g.second.second.begin(), g.second.second.end(),
+                                                  [](const SequenceInfo* a, const SequenceInfo* b) { return a->name < b->name; });
+    std::string key;
+    for (const std::string& tag : stratify_tags) {
+      const auto value = first->tags.find(tag);
+      key += (value != first->tags.end() ? value->second : std::string()) + '\x1f';
+    }
+    return key;
+  };
   std::array<double, 3> assigned = {0, 0, 0};
+  std::map<std::string, std::array<double, 3>> assigned_in_stratum;
   std::map<std::string, Split> out;
   for (const auto& [key, group] : order) {
     (void)key;
+    std::array<double, 3>& in_stratum = assigned_in_stratum[stratum_of(*group)];
     // The split whose frames are furthest below its target share: assigned / share smallest
-    // (ties go to the earlier split); a split with share 0 gets nothing.
+    // (ties go to the earlier split); a split with share 0 gets nothing. Stratified, the fill is
+    // that of the stratum plus that of the whole dataset: the stratum's alone would round every
+    // stratum the same way (eight sequences each: 4 / 2 / 2) and pull the dataset off its ratios.
+    // Unstratified the two are one fill, twice, and the rule is the plain one.
     int best = -1;
     double best_fill = std::numeric_limits<double>::infinity();
     for (int s = 0; s < 3; ++s) {
       if (share[s] <= 0) continue;
-      const double fill = assigned[s] / share[s];
+      const double fill = in_stratum[s] / share[s] + assigned[s] / share[s];
       if (fill < best_fill) {
         best_fill = fill;
         best = s;
       }
     }
     assigned[best] += group->second.first;
+    in_stratum[best] += group->second.first;
     for (const SequenceInfo* sequence : group->second.second) out[sequence->name] = kSplits[static_cast<std::size_t>(best)];
   }
   return out;

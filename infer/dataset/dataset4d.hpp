@@ -59,8 +59,15 @@ inline constexpr std::string_view kSplitGroupTag = "group";
 // target), so the frame fractions approach the ratios. With three or more sequences and three
 // non-zero ratios every split gets at least one group. std::invalid_argument for ratios that
 // are negative or sum to 0.
+//
+// Stratified (`stratify_tags` not empty): a group's stratum is its values of those tags (read
+// from its first sequence by name; a missing tag is the empty value), and each group goes to the
+// split whose fill (assigned / share) within the group's stratum plus its fill in the whole
+// dataset is smallest. So every value of the tags (every action, say) is spread over the splits
+// in the ratios as far as its groups allow, the dataset keeps its ratios, and a stratum of one
+// group goes where the whole dataset is shortest. Without tags it is the plain rule above.
 std::map<std::string, Split> assign_splits(const std::vector<SequenceInfo>& sequences, const SplitRatios& ratios,
-                                           std::uint64_t seed);
+                                           std::uint64_t seed, const std::vector<std::string>& stratify_tags = {});
 
 // The person mask of a frame in the EA view: the thermal-frame person-id image resized to
 // 512 × 512 and then to 128 × 128 with nearest-neighbour (OpenCV INTER_NEAREST); 1 where a person.

@@ -327,6 +327,45 @@ TEST(GenerateSweeps, EachPointIsTheSequenceOfItsSceneAndGroupsShareASplit) {
   EXPECT_THAT(swept.out, HasSubstr("frames                       6"));
 }
 
+// `--stratify action`: every action's groups spread over the splits, the choice recorded in the
+// plan (so --merge and --resume deal the same way) and in dataset_stats.json. A sweep of twelve
+// one-frame sequences in twelve groups, six standing and six lying; dealt plainly with split
+// seed 0, the lying ones get no Validation sequence (5 / 0 / 1).
+TEST(GenerateSweeps, StratifiedSplitSpreadsEveryActionAndIsRecorded) {
+  TempDir tmp;
+  std::string values;
+  for (int i = 0; i < 12; ++i) {
+    values += std::string(i ? ", " : "") + "{environment: yard, action: " + (i % 2 ? "lie" : "stand") + ", group: g" +
+              std::to_string(i) + "}";
+  }
+  write_text(tmp / "yard_actions.yaml", "version: 1\nbase: " + (kScenes / "yard_demo.yaml").string() +
+                                            "\nframes: 1\nvary:\n  - key: tags\n    values: [" + values + "]\n");
+  const CommandResult made = run_radar4d(
+      "generate " + quote(tmp / "yard_actions.yaml") + " --stratify action --threads 2 --out " + quote(tmp / "data"), 300);
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const fs::path root = tmp / "data" / "Dataset4d";
+  const auto splits = nlohmann::json::parse(read_bytes(root / "data_seq_ref.json"));
+  const auto tags = nlohmann::json::parse(read_bytes(root / "seq_tags.json"));
+  std::map<std::string, std::map<std::string, int>> by_action;
+  for (const auto& [name, entry] : splits.items()) ++by_action[tags.at(name).at("action")][entry.at("split")];
+  ASSERT_EQ(by_action.size(), 2u);
+  // Six groups per action at 0.563 / 0.165 / 0.272 (3.4 / 1.0 / 1.6): every split gets one, and
+  // Train is within one group of its share.
+  for (const auto& [action, counts] : by_action) {
+    for (const char* split : {"Train", "Validation", "Test"}) EXPECT_TRUE(counts.count(split)) << action << " has no " << split;
+    EXPECT_NEAR(counts.count("Train") ? counts.at("Train") : 0, 3.4, 1.0) << action;
+  }
+  const auto plan = nlohmann::json::parse(read_bytes(root / ".radar4d" / "plan.json"));
+  EXPECT_EQ(plan.at("split_stratify"), nlohmann::json::array({"action"}));
+  const auto stats = nlohmann::json::parse(read_bytes(root / "dataset_stats.json"));
+  EXPECT_EQ(stats.at("made_by").at("split_stratify"), nlohmann::json::array({"action"}));
+  // Resuming with another stratification is another dataset: refused, nothing changed.
+  const CommandResult other = run_radar4d(
+      "generate " + quote(tmp / "yard_actions.yaml") + " --stratify environment --resume --threads 2 --out " + quote(tmp / "data"), 300);
+  EXPECT_EQ(other.exit_code, 2) << other.err;
+  EXPECT_EQ(nlohmann::json::parse(read_bytes(root / "data_seq_ref.json")), splits);
+}
+
 TEST(GenerateInput, BadScenesAndShardsAreRefusedWithNothingWritten) {
   TempDir tmp;
   const fs::path out = tmp / "out";

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -182,6 +184,78 @@ TEST(Splits, SequencesOfOneGroupShareASplitAndUngroupedOnesDealAsBefore) {
   auto self_tagged = sequences(30, 100);
   for (auto& s : self_tagged) s.tags["group"] = s.name;
   EXPECT_EQ(infer::assign_splits(self_tagged, {}, 3), ungrouped);
+}
+
+// Five actions of eight sequences each (100–102 frames), dealt plainly and stratified by action.
+std::vector<infer::SequenceInfo> sequences_by_action() {
+  const std::array<const char*, 5> actions = {"stand", "walk", "crouch", "lie", "climb"};
+  auto seqs = sequences(40, 100);
+  for (std::size_t i = 0; i < seqs.size(); ++i) seqs[i].tags["action"] = actions[i % actions.size()];
+  return seqs;
+}
+
+// Per action, the frames of each split.
+std::map<std::string, std::map<Split, double>> frames_by_action(const std::vector<infer::SequenceInfo>& seqs,
+                                                                const std::map<std::string, Split>& splits) {
+  std::map<std::string, std::map<Split, double>> out;
+  for (const auto& s : seqs) out[s.tags.at("action")][splits.at(s.name)] += static_cast<double>(s.frames);
+  return out;
+}
+
+TEST(Splits, StratifiedByATagSpreadsEveryValueOverTheSplitsInTheRatios) {
+  const auto seqs = sequences_by_action();
+  const auto stratified = infer::assign_splits(seqs, {}, 5, {"action"});
+  EXPECT_EQ(stratified, infer::assign_splits(seqs, {}, 5, {"action"}));
+  // Each action's eight sequences: Train, Validation and Test within one sequence of the ratios
+  // (4.5 / 1.3 / 2.2 sequences), so every action is in every split.
+  for (const auto& [action, frames] : frames_by_action(seqs, stratified)) {
+    double total = 0;
+    for (const auto& [split, n] : frames) total += n;
+    EXPECT_NEAR(frames.count(Split::kTrain) ? frames.at(Split::kTrain) / total : 0, 0.563, 1.0 / 8) << action;
+    EXPECT_NEAR(frames.count(Split::kValidation) ? frames.at(Split::kValidation) / total : 0, 0.165, 1.0 / 8) << action;
+    EXPECT_NEAR(frames.count(Split::kTest) ? frames.at(Split::kTest) / total : 0, 0.272, 1.0 / 8) << action;
+  }
+  // The plain deal of the same seed leaves some action out of some split, or far off its share:
+  // what stratification is for.
+  const auto plain = infer::assign_splits(seqs, {}, 5);
+  double worst = 0;
+  for (const auto& [action, frames] : frames_by_action(seqs, plain)) {
+    double total = 0;
+    for (const auto& [split, n] : frames) total += n;
+    const double test = frames.count(Split::kTest) ? frames.at(Split::kTest) / total : 0;
+    worst = std::max(worst, std::abs(test - 0.272));
+  }
+  EXPECT_GT(worst, 1.0 / 8);
+  // The dataset as a whole stays close to the ratios.
+  std::map<Split, double> frames;
+  double total = 0;
+  for (const auto& s : seqs) {
+    frames[stratified.at(s.name)] += static_cast<double>(s.frames);
+    total += static_cast<double>(s.frames);
+  }
+  EXPECT_NEAR(frames[Split::kTrain] / total, 0.563, 0.03);
+  EXPECT_NEAR(frames[Split::kTest] / total, 0.272, 0.03);
+}
+
+TEST(Splits, StratifiedGroupsStayWholeAndAStratumOfOneGroupGoesWhereTheDatasetIsShort) {
+  auto seqs = sequences_by_action();
+  // A group of two sequences with different actions is one unit, in the stratum of its first
+  // sequence by name.
+  seqs[0].tags["group"] = "pair";
+  seqs[1].tags["group"] = "pair";
+  // A sequence without the tag is in the stratum of the empty value, alone.
+  infer::SequenceInfo untagged{"untagged", 100, {}};
+  seqs.push_back(untagged);
+  const auto a = infer::assign_splits(seqs, {}, 2, {"action"});
+  EXPECT_EQ(a.at("seq_0"), a.at("seq_1"));
+  EXPECT_EQ(a.size(), seqs.size());
+  // Stratifying by a tag every sequence lacks is one stratum: the plain deal.
+  EXPECT_EQ(infer::assign_splits(seqs, {}, 2, {"weather"}), infer::assign_splits(seqs, {}, 2));
+  // Stratifying by the sequence's own name: every stratum is one group, dealt by the whole
+  // dataset's shares, which is again the plain deal.
+  auto named = sequences(30, 100);
+  for (auto& s : named) s.tags["id"] = s.name;
+  EXPECT_EQ(infer::assign_splits(named, {}, 4, {"id"}), infer::assign_splits(named, {}, 4));
 }
 
 TEST(PersonMask, NearestNeighbourThroughFiveTwelveSquare) {
