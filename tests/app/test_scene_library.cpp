@@ -7,6 +7,7 @@
 #include <set>
 
 #include "sim/scene/scene_loader.hpp"
+#include "sim/scene/sweep_file.hpp"
 #include "tests/support/cli_support.hpp"
 
 namespace radar4d::testing {
@@ -97,6 +98,28 @@ TEST(SceneLibrary, EachClearReferenceIsItsParticleSceneWithoutTheParticles) {
     EXPECT_EQ(clear.world.size(), foggy.world.size()) << file.filename();
   }
   EXPECT_GE(references, 4);
+}
+
+// The training variations of the shipped model (assets/models/training/): each point joins its
+// base scene's split group, so no variation of a held-out library scene trains, and keeps the
+// base's other tags.
+TEST(SceneLibrary, TrainingVariationsShareTheirBaseScenesSplitGroup) {
+  const auto sweeps = yaml_files_in(fs::path(RADAR4D_SOURCE_DIR) / "assets" / "models" / "training");
+  ASSERT_GE(sweeps.size(), 5u);
+  for (const auto& file : sweeps) {
+    const sim::Sweep sweep = sim::load_sweep(file.string());
+    const sim::Scene base = sim::load_scene(sweep.base.string());
+    const std::string base_group = base.tags.count("group") ? base.tags.at("group") : sweep.base.stem().string();
+    ASSERT_FALSE(sweep.points.empty()) << file.filename();
+    for (std::size_t p = 0; p < sweep.points.size(); ++p) {
+      const sim::Scene point = sim::load_scene_from_text(sweep.points[p].scene_yaml, sim::point_label(sweep, p),
+                                                         sweep.base.parent_path());
+      EXPECT_EQ(point.tags.count("group") ? point.tags.at("group") : "", base_group) << sim::point_label(sweep, p);
+      for (const char* tag : {"environment", "motion", "visibility", "action"}) {
+        EXPECT_EQ(point.tags.at(tag), base.tags.at(tag)) << sim::point_label(sweep, p) << ": " << tag;
+      }
+    }
+  }
 }
 
 }  // namespace

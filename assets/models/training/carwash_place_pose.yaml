@@ -9,3 +9,6 @@ vary:
     label: position_m
   - key: people[0].action
     values: [stand, crouch, lie]
+  - key: tags
+    values: [{environment: carwash, motion: stationary, visibility: spray, action: stand, group: carwash_spray_stand}]
+    label: tags

@@ -9,3 +9,6 @@ vary:
     label: position_m
   - key: people[0].action
     values: [stand, lie, crouch]
+  - key: tags
+    values: [{environment: forest, motion: ego-motion, visibility: clear, action: far, group: forest_far_ego}]
+    label: tags

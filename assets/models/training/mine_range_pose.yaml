@@ -10,3 +10,6 @@ vary:
     label: position_m
   - key: people[0].action
     values: [stand, crouch, lie]
+  - key: tags
+    values: [{environment: mine, motion: stationary, visibility: clear, action: far, group: mine_far_stationary}]
+    label: tags

@@ -9,3 +9,6 @@ vary:
     label: position_m
   - key: people[0].action
     values: [stand, crouch, lie, walk]
+  - key: tags
+    values: [{environment: tent, motion: stationary, visibility: clear, action: stand, group: tent_loader_stand}]
+    label: tags
