@@ -128,6 +128,19 @@ std::vector<infer::SequenceInfo> sequences(int count, std::size_t frames) {
   return out;
 }
 
+// The fraction of all frames in each split.
+std::map<Split, double> frame_fractions(const std::vector<infer::SequenceInfo>& seqs,
+                                        const std::map<std::string, Split>& splits) {
+  std::map<Split, double> frames;
+  double total = 0;
+  for (const auto& s : seqs) {
+    frames[splits.at(s.name)] += static_cast<double>(s.frames);
+    total += static_cast<double>(s.frames);
+  }
+  for (auto& [split, n] : frames) n /= total;
+  return frames;
+}
+
 TEST(Splits, DeterministicBySequenceAndCloseToTheRatios) {
   const auto seqs = sequences(40, 100);
   const auto a = infer::assign_splits(seqs, {}, 7);
@@ -139,16 +152,11 @@ TEST(Splits, DeterministicBySequenceAndCloseToTheRatios) {
   // Another seed deals differently.
   EXPECT_NE(a, infer::assign_splits(seqs, {}, 8));
 
-  std::map<Split, double> frames;
-  double total = 0;
-  for (const auto& s : seqs) {
-    frames[a.at(s.name)] += static_cast<double>(s.frames);
-    total += static_cast<double>(s.frames);
-  }
+  auto fractions = frame_fractions(seqs, a);
   // Within one sequence's share of the targets.
-  EXPECT_NEAR(frames[Split::kTrain] / total, 0.563, 0.03);
-  EXPECT_NEAR(frames[Split::kValidation] / total, 0.165, 0.03);
-  EXPECT_NEAR(frames[Split::kTest] / total, 0.272, 0.03);
+  EXPECT_NEAR(fractions[Split::kTrain], 0.563, 0.03);
+  EXPECT_NEAR(fractions[Split::kValidation], 0.165, 0.03);
+  EXPECT_NEAR(fractions[Split::kTest], 0.272, 0.03);
 }
 
 TEST(Splits, ThreeSequencesGetOneSplitEachAndZeroRatiosGetNone) {
@@ -172,13 +180,9 @@ TEST(Splits, SequencesOfOneGroupShareASplitAndUngroupedOnesDealAsBefore) {
     EXPECT_EQ(grouped.at("seq_" + std::to_string(i)), grouped.at("seq_0"));
     EXPECT_EQ(grouped.at("seq_" + std::to_string(i + 5)), grouped.at("seq_5"));
   }
-  // Groups still fill the splits by frames: the Test share stays within one group's size.
-  double test_frames = 0, total = 0;
-  for (const auto& s : seqs) {
-    total += static_cast<double>(s.frames);
-    if (grouped.at(s.name) == Split::kTest) test_frames += static_cast<double>(s.frames);
-  }
-  EXPECT_NEAR(test_frames / total, 0.272, 5.0 * 101 / total);
+  // Groups still fill the splits by frames: the Test share stays within one group's size (5 of
+  // the 30 sequences, which have 100–102 frames each).
+  EXPECT_NEAR(frame_fractions(seqs, grouped)[Split::kTest], 0.272, 5.0 / 30);
   // A group named like a sequence is that sequence's group: tagging a sequence with its own
   // name changes nothing.
   auto self_tagged = sequences(30, 100);
@@ -227,14 +231,9 @@ TEST(Splits, StratifiedByATagSpreadsEveryValueOverTheSplitsInTheRatios) {
   }
   EXPECT_GT(worst, 1.0 / 8);
   // The dataset as a whole stays close to the ratios.
-  std::map<Split, double> frames;
-  double total = 0;
-  for (const auto& s : seqs) {
-    frames[stratified.at(s.name)] += static_cast<double>(s.frames);
-    total += static_cast<double>(s.frames);
-  }
-  EXPECT_NEAR(frames[Split::kTrain] / total, 0.563, 0.03);
-  EXPECT_NEAR(frames[Split::kTest] / total, 0.272, 0.03);
+  auto fractions = frame_fractions(seqs, stratified);
+  EXPECT_NEAR(fractions[Split::kTrain], 0.563, 0.03);
+  EXPECT_NEAR(fractions[Split::kTest], 0.272, 0.03);
 }
 
 TEST(Splits, StratifiedGroupsStayWholeAndAStratumOfOneGroupGoesWhereTheDatasetIsShort) {
