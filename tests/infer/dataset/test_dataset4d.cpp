@@ -198,11 +198,13 @@ std::vector<infer::SequenceInfo> sequences_by_action() {
   return seqs;
 }
 
-// Per action, the frames of each split.
-std::map<std::string, std::map<Split, double>> frames_by_action(const std::vector<infer::SequenceInfo>& seqs,
-                                                                const std::map<std::string, Split>& splits) {
+// Per action, the fraction of its frames in each split.
+std::map<std::string, std::map<Split, double>> fractions_by_action(const std::vector<infer::SequenceInfo>& seqs,
+                                                                   const std::map<std::string, Split>& splits) {
+  std::map<std::string, std::vector<infer::SequenceInfo>> by_action;
+  for (const auto& s : seqs) by_action[s.tags.at("action")].push_back(s);
   std::map<std::string, std::map<Split, double>> out;
-  for (const auto& s : seqs) out[s.tags.at("action")][splits.at(s.name)] += static_cast<double>(s.frames);
+  for (const auto& [action, list] : by_action) out[action] = frame_fractions(list, splits);
   return out;
 }
 
@@ -212,23 +214,16 @@ TEST(Splits, StratifiedByATagSpreadsEveryValueOverTheSplitsInTheRatios) {
   EXPECT_EQ(stratified, infer::assign_splits(seqs, {}, 5, {"action"}));
   // Each action's eight sequences: Train, Validation and Test within one sequence of the ratios
   // (4.5 / 1.3 / 2.2 sequences), so every action is in every split.
-  for (const auto& [action, frames] : frames_by_action(seqs, stratified)) {
-    double total = 0;
-    for (const auto& [split, n] : frames) total += n;
-    EXPECT_NEAR(frames.count(Split::kTrain) ? frames.at(Split::kTrain) / total : 0, 0.563, 1.0 / 8) << action;
-    EXPECT_NEAR(frames.count(Split::kValidation) ? frames.at(Split::kValidation) / total : 0, 0.165, 1.0 / 8) << action;
-    EXPECT_NEAR(frames.count(Split::kTest) ? frames.at(Split::kTest) / total : 0, 0.272, 1.0 / 8) << action;
+  for (auto [action, fractions] : fractions_by_action(seqs, stratified)) {
+    EXPECT_NEAR(fractions[Split::kTrain], 0.563, 1.0 / 8) << action;
+    EXPECT_NEAR(fractions[Split::kValidation], 0.165, 1.0 / 8) << action;
+    EXPECT_NEAR(fractions[Split::kTest], 0.272, 1.0 / 8) << action;
   }
   // The plain deal of the same seed leaves some action out of some split, or far off its share:
   // what stratification is for.
   const auto plain = infer::assign_splits(seqs, {}, 5);
   double worst = 0;
-  for (const auto& [action, frames] : frames_by_action(seqs, plain)) {
-    double total = 0;
-    for (const auto& [split, n] : frames) total += n;
-    const double test = frames.count(Split::kTest) ? frames.at(Split::kTest) / total : 0;
-    worst = std::max(worst, std::abs(test - 0.272));
-  }
+  for (auto [action, fractions] : fractions_by_action(seqs, plain)) worst = std::max(worst, std::abs(fractions[Split::kTest] - 0.272));
   EXPECT_GT(worst, 1.0 / 8);
   // The dataset as a whole stays close to the ratios.
   auto fractions = frame_fractions(seqs, stratified);
