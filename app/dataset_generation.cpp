@@ -293,6 +293,11 @@ int generate_dataset(const GenerateRequest& request) {
       plan_sequence(std::move(s), std::move(scene), sweep.frames);
     }
   }
+  {
+    std::vector<infer::SequenceInfo> infos;
+    for (const PlannedSequence& s : sequences) infos.push_back({s.name, static_cast<std::size_t>(s.frames), s.scene->tags});
+    infer::require_stratify_tags(infos, request.stratify);
+  }
   std::string fixed_from;
   const infer::PointStatistics stats = preset_statistics(sequences, &fixed_from);
   const ordered_json plan = plan_json(request, sequences, stats, fixed_from);

@@ -79,6 +79,9 @@ infer::DatasetSummary project_recorded_sequences(const RecordedProjectionRequest
     pcd_dir = extracted->folder();
   }
   const std::vector<infer::RecordedSequence> sequences = infer::find_recorded_sequences(pcd_dir);
+  std::vector<infer::SequenceInfo> infos;
+  for (const infer::RecordedSequence& s : sequences) infos.push_back({s.name, s.frames.size(), s.tags});
+  infer::require_stratify_tags(infos, request.stratify);
   std::optional<infer::ThermalCalibration> shared_calibration;
   if (request.calibration) shared_calibration = infer::read_calibration_file(*request.calibration);
   std::vector<std::optional<infer::ThermalCalibration>> calibrations;
@@ -170,7 +173,7 @@ infer::DatasetSummary project_recorded_sequences(const RecordedProjectionRequest
   }
 
   infer::FinalizeOptions finalize;
-  for (const infer::RecordedSequence& s : sequences) finalize.sequences.push_back({s.name, s.frames.size(), s.tags});
+  finalize.sequences = infos;
   finalize.splits = infer::assign_splits(finalize.sequences, request.ratios, request.split_seed, request.stratify);
   finalize.point_stats = stats;
   finalize.provenance = nlohmann::ordered_json{{"command", request.command},

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
@@ -88,6 +89,19 @@ std::optional<Split> split_from_string(std::string_view name) {
     if (to_string(s) == name) return s;
   }
   return std::nullopt;
+}
+
+void require_stratify_tags(const std::vector<SequenceInfo>& sequences, const std::vector<std::string>& stratify_tags) {
+  std::set<std::string> carried;
+  for (const SequenceInfo& s : sequences)
+    for (const auto& [tag, value] : s.tags) carried.insert(tag);
+  for (const std::string& tag : stratify_tags) {
+    if (carried.count(tag) != 0) continue;
+    std::string known;
+    for (const std::string& t : carried) known += (known.empty() ? "" : ", ") + t;
+    throw UsageError("--stratify: no sequence has the tag '" + tag + "' (their tags: " +
+                     (known.empty() ? std::string("none") : known) + ")");
+  }
 }
 
 std::map<std::string, Split> assign_splits(const std::vector<SequenceInfo>& sequences, const SplitRatios& ratios,

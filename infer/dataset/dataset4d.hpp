@@ -69,6 +69,11 @@ inline constexpr std::string_view kSplitGroupTag = "group";
 std::map<std::string, Split> assign_splits(const std::vector<SequenceInfo>& sequences, const SplitRatios& ratios,
                                            std::uint64_t seed, const std::vector<std::string>& stratify_tags = {});
 
+// UsageError naming the first of `stratify_tags` that no sequence carries, and the tags the
+// sequences do carry: such a tag (misspelt, say) makes one stratum, so the split would silently
+// be the plain deal. generate and project call it before writing anything.
+void require_stratify_tags(const std::vector<SequenceInfo>& sequences, const std::vector<std::string>& stratify_tags);
+
 // The person mask of a frame in the EA view: the thermal-frame person-id image resized to
 // 512 × 512 and then to 128 × 128 with nearest-neighbour (OpenCV INTER_NEAREST); 1 where a person.
 std::vector<std::uint8_t> person_mask_from_labels(const LabelImage& labels);

@@ -252,6 +252,20 @@ TEST(Splits, StratifiedGroupsStayWholeAndAStratumOfOneGroupGoesWhereTheDatasetIs
   EXPECT_EQ(infer::assign_splits(named, {}, 4, {"id"}), infer::assign_splits(named, {}, 4));
 }
 
+TEST(Splits, AStratifyTagNoSequenceCarriesIsRefusedNamingTheTagsTheyCarry) {
+  auto seqs = sequences_by_action();
+  seqs[3].tags["environment"] = "mine";  // one sequence is enough for a tag to count
+  EXPECT_NO_THROW(infer::require_stratify_tags(seqs, {}));
+  EXPECT_NO_THROW(infer::require_stratify_tags(seqs, {"action", "environment"}));
+  try {
+    infer::require_stratify_tags(seqs, {"action", "actoin"});
+    FAIL() << "a misspelt tag was accepted";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "--stratify: no sequence has the tag 'actoin' (their tags: action, environment)");
+  }
+  EXPECT_THROW(infer::require_stratify_tags({{"bare", 10, {}}}, {"action"}), UsageError);
+}
+
 TEST(PersonMask, NearestNeighbourThroughFiveTwelveSquare) {
   // 640×512 → 512×512 → 128×128 with OpenCV's nearest rule (source = floor(dst · src/dst)):
   // column c of the 128 mask reads column floor(floor(c·4)·1.25) of the label image, row r reads
