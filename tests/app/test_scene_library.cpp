@@ -100,21 +100,22 @@ TEST(SceneLibrary, EachClearReferenceIsItsParticleSceneWithoutTheParticles) {
   EXPECT_GE(references, 4);
 }
 
-// The training variations of the shipped model (assets/models/training/): each point joins its
-// base scene's split group, so no variation of a held-out library scene trains, and keeps the
-// base's other tags.
-TEST(SceneLibrary, TrainingVariationsShareTheirBaseScenesSplitGroup) {
+// The training variations (assets/models/training/): no point names a split group, so
+// `generate` puts each sweep's points in one group named after the sweep, apart from its base
+// scene's (the library scenes name none), and every point keeps the base's other tags, which
+// `--stratify` and `eval --by` read.
+TEST(SceneLibrary, TrainingVariationsAreEachASplitGroupAndKeepTheirBasesTags) {
   const auto sweeps = yaml_files_in(fs::path(RADAR4D_SOURCE_DIR) / "assets" / "models" / "training");
   ASSERT_GE(sweeps.size(), 5u);
   for (const auto& file : sweeps) {
     const sim::Sweep sweep = sim::load_sweep(file.string());
     const sim::Scene base = sim::load_scene(sweep.base.string());
-    const std::string base_group = base.tags.count("group") ? base.tags.at("group") : sweep.base.stem().string();
+    EXPECT_EQ(base.tags.count("group"), 0u) << sweep.base.filename();
     ASSERT_FALSE(sweep.points.empty()) << file.filename();
     for (std::size_t p = 0; p < sweep.points.size(); ++p) {
       const sim::Scene point = sim::load_scene_from_text(sweep.points[p].scene_yaml, sim::point_label(sweep, p),
                                                          sweep.base.parent_path());
-      EXPECT_EQ(point.tags.count("group") ? point.tags.at("group") : "", base_group) << sim::point_label(sweep, p);
+      EXPECT_EQ(point.tags.count("group"), 0u) << sim::point_label(sweep, p);
       for (const char* tag : {"environment", "motion", "visibility", "action"}) {
         EXPECT_EQ(point.tags.at(tag), base.tags.at(tag)) << sim::point_label(sweep, p) << ": " << tag;
       }

@@ -1,7 +1,6 @@
 # Training variations: the car wash seen from the moving rig (carwash_walk_ego) with other people: walkers
 # crossing at 9-20 m, people standing, crouching and lying at the bay's sides, pairs.
-# One split group with the base scene (the tags axis names it), so no variation of a held-out
-# scene trains.
+# A split group of its own (the sweep's name), apart from its base scene's.
 version: 1
 base: ../../../scenes/carwash_walk_ego.yaml
 frames: 50
@@ -18,5 +17,5 @@ vary:
       - []
     label: people
   - key: tags
-    values: [{environment: carwash, motion: ego-motion, visibility: clear, action: walk, group: carwash_walk_ego}]
+    values: [{environment: carwash, motion: ego-motion, visibility: clear, action: walk}]
     label: tags

@@ -10,5 +10,5 @@ vary:
   - key: people[0].action
     values: [stand, crouch, lie]
   - key: tags
-    values: [{environment: carwash, motion: stationary, visibility: spray, action: stand, group: carwash_spray_stand}]
+    values: [{environment: carwash, motion: stationary, visibility: spray, action: stand}]
     label: tags

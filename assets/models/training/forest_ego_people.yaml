@@ -1,7 +1,6 @@
 # Training variations: the forest seen from the moving rig (forest_far_ego) with people at 10-28 m instead of
 # 30-40 m: standing, walking, crouching, lying, pairs.
-# One split group with the base scene (the tags axis names it), so no variation of a held-out
-# scene trains.
+# A split group of its own (the sweep's name), apart from its base scene's.
 version: 1
 base: ../../../scenes/forest_far_ego.yaml
 frames: 50
@@ -18,5 +17,5 @@ vary:
       - []
     label: people
   - key: tags
-    values: [{environment: forest, motion: ego-motion, visibility: clear, action: far, group: forest_far_ego}]
+    values: [{environment: forest, motion: ego-motion, visibility: clear, action: far}]
     label: tags

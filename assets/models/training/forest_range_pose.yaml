@@ -10,5 +10,5 @@ vary:
   - key: people[0].action
     values: [stand, lie, crouch]
   - key: tags
-    values: [{environment: forest, motion: ego-motion, visibility: clear, action: far, group: forest_far_ego}]
+    values: [{environment: forest, motion: ego-motion, visibility: clear, action: far}]
     label: tags

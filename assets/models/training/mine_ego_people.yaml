@@ -1,7 +1,6 @@
 # Training variations: the mine drift seen from the moving rig (mine_group_ego) with one or two miners at
 # other places and poses, and none.
-# One split group with the base scene (the tags axis names it), so no variation of a held-out
-# scene trains.
+# A split group of its own (the sweep's name), apart from its base scene's.
 version: 1
 base: ../../../scenes/mine_group_ego.yaml
 frames: 50
@@ -18,5 +17,5 @@ vary:
       - []
     label: people
   - key: tags
-    values: [{environment: mine, motion: ego-motion, visibility: clear, action: group, group: mine_group_ego}]
+    values: [{environment: mine, motion: ego-motion, visibility: clear, action: group}]
     label: tags

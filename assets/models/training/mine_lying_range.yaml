@@ -8,5 +8,5 @@ vary:
     values: [[6, -0.6, 0], [14, 0.9, 0], [20, -0.4, 0], [26, 1.0, 0], [32, 0.0, 0]]
     label: lying_position_m
   - key: tags
-    values: [{environment: mine, motion: stationary, visibility: dust, action: lie, group: mine_lying_dust}]
+    values: [{environment: mine, motion: stationary, visibility: dust, action: lie}]
     label: tags

@@ -1,4 +1,4 @@
-# Training variations for the shipped model: the far miner of mine_far_stationary moved over
+# Training variations: the far miner of mine_far_stationary moved over
 # 8-40 m and three poses (a grid of 18 sequences). Ranges and places differ from the library
 # scene's, so no variation copies a library sequence.
 version: 1
@@ -11,5 +11,5 @@ vary:
   - key: people[0].action
     values: [stand, crouch, lie]
   - key: tags
-    values: [{environment: mine, motion: stationary, visibility: clear, action: far, group: mine_far_stationary}]
+    values: [{environment: mine, motion: stationary, visibility: clear, action: far}]
     label: tags

@@ -1,7 +1,6 @@
 # Training variations: the wheel loader of tent_climb_loader with people around it instead of the climber:
 # beside it, in front, behind, crouching at a wheel, and none (the loader alone).
-# One split group with the base scene (the tags axis names it), so no variation of a held-out
-# scene trains.
+# A split group of its own (the sweep's name), apart from its base scene's.
 version: 1
 base: ../../../scenes/tent_climb_loader.yaml
 frames: 50
@@ -17,5 +16,5 @@ vary:
       - []
     label: people
   - key: tags
-    values: [{environment: tent, motion: stationary, visibility: clear, action: climb, group: tent_climb_loader}]
+    values: [{environment: tent, motion: stationary, visibility: clear, action: climb}]
     label: tags

@@ -10,5 +10,5 @@ vary:
   - key: people[0].action
     values: [stand, crouch, lie, walk]
   - key: tags
-    values: [{environment: tent, motion: stationary, visibility: clear, action: stand, group: tent_loader_stand}]
+    values: [{environment: tent, motion: stationary, visibility: clear, action: stand}]
     label: tags
