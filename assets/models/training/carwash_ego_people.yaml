@@ -16,6 +16,3 @@ vary:
       - [{model: humanoid, height_m: 1.85, action: run, phase_s: 0.2, path: [{t_s: 0, position_m: [10, -2, 0]}, {t_s: 5.0, position_m: [16, -2, 0]}]}]
       - []
     label: people
-  - key: tags
-    values: [{environment: carwash, motion: ego-motion, visibility: clear, action: walk}]
-    label: tags

@@ -9,6 +9,3 @@ vary:
     label: position_m
   - key: people[0].action
     values: [stand, crouch, lie]
-  - key: tags
-    values: [{environment: carwash, motion: stationary, visibility: spray, action: stand}]
-    label: tags

@@ -16,6 +16,3 @@ vary:
       - [{model: humanoid, height_m: 1.8, action: run, phase_s: 0.1, path: [{t_s: 0, position_m: [10, 2, 0]}, {t_s: 4.0, position_m: [14, -2, 0]}]}]
       - []
     label: people
-  - key: tags
-    values: [{environment: forest, motion: ego-motion, visibility: clear, action: far}]
-    label: tags

@@ -9,6 +9,3 @@ vary:
     label: position_m
   - key: people[0].action
     values: [stand, lie, crouch]
-  - key: tags
-    values: [{environment: forest, motion: ego-motion, visibility: clear, action: far}]
-    label: tags

@@ -16,6 +16,3 @@ vary:
       - [{model: humanoid, height_m: 1.8, action: run, phase_s: 0.0, path: [{t_s: 0, position_m: [10, 0.5, 0]}, {t_s: 4.0, position_m: [18, 0.5, 0]}]}]
       - []
     label: people
-  - key: tags
-    values: [{environment: mine, motion: ego-motion, visibility: clear, action: group}]
-    label: tags

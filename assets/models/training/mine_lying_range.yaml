@@ -7,6 +7,3 @@ vary:
   - key: people[0].position_m
     values: [[6, -0.6, 0], [14, 0.9, 0], [20, -0.4, 0], [26, 1.0, 0], [32, 0.0, 0]]
     label: lying_position_m
-  - key: tags
-    values: [{environment: mine, motion: stationary, visibility: dust, action: lie}]
-    label: tags

@@ -10,6 +10,3 @@ vary:
     label: position_m
   - key: people[0].action
     values: [stand, crouch, lie]
-  - key: tags
-    values: [{environment: mine, motion: stationary, visibility: clear, action: far}]
-    label: tags

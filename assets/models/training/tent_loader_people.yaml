@@ -15,6 +15,3 @@ vary:
       - [{model: humanoid, height_m: 1.72, action: walk, phase_s: 0.5, path: [{t_s: 0, position_m: [14, 3.5, 0]}, {t_s: 5.0, position_m: [8, 3.0, 0]}]}, {model: humanoid, height_m: 1.82, action: stand, position_m: [11.0, -2.4, 0], heading_deg: 160}]
       - []
     label: people
-  - key: tags
-    values: [{environment: tent, motion: stationary, visibility: clear, action: climb}]
-    label: tags

@@ -9,6 +9,3 @@ vary:
     label: position_m
   - key: people[0].action
     values: [stand, crouch, lie, walk]
-  - key: tags
-    values: [{environment: tent, motion: stationary, visibility: clear, action: stand}]
-    label: tags
