@@ -20,9 +20,15 @@ function(radar4d_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${RADAR4D_ROOT})
   if("radar4d_model" IN_LIST ARG_LIBS)
-    # LibTorch's header precompiled for radar4d_model; GCC takes it only with the same -fPIC.
+    # LibTorch's header precompiled for radar4d_model; GCC takes it only with the same -fPIC (and
+    # the same -O, so these keep the build type's).
     target_precompile_headers(${name} REUSE_FROM radar4d_model)
     target_compile_options(${name} PRIVATE -fPIC)
+  else()
+    # The code under test is in the libraries and the radar4d binary, built with the build
+    # type's flags; the test programs themselves (GoogleTest's macros, fixtures, checks) compile
+    # 20-30 % faster at -O1 than at -O3.
+    target_compile_options(${name} PRIVATE -O1)
   endif()
   if(RADAR4D_SANITIZE)
     # A test may do less of what only the main build's figures need (test_train_eval_infer.cpp).
@@ -41,14 +47,26 @@ function(radar4d_add_test name)
     list(APPEND properties COST ${ARG_COST})
   endif()
   set(discovery_filter)
+  set(program_filter)
   if(ARG_SHARED_FIXTURE)
     set(fixture_environment RADAR4D_SHARED_FIXTURE_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}-shared-fixture)
     add_test(NAME ${name}.SharedFixture COMMAND ${name} --gtest_filter=SharedFixture.*)
     set_tests_properties(${name}.SharedFixture PROPERTIES ${properties} FIXTURES_SETUP ${name} ENVIRONMENT ${fixture_environment})
     list(APPEND properties FIXTURES_REQUIRED ${name} ENVIRONMENT ${fixture_environment})
     set(discovery_filter TEST_FILTER -SharedFixture.*)
+    set(program_filter --gtest_filter=-SharedFixture.*)
   endif()
-  gtest_discover_tests(${name} ${discovery_filter} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+  if(RADAR4D_SANITIZE)
+    # The sanitized build runs each program's cases in one process, a ctest test per program: a
+    # sanitized process takes 1-4 s to start and to check for leaks at exit (LibTorch's and
+    # GDAL's static initializers, instrumented allocations), paid per case when every case is a
+    # process of its own, and discovery would start each program once more at build time. The
+    # main build keeps a ctest test per case.
+    add_test(NAME ${name} COMMAND ${name} ${program_filter})
+    set_tests_properties(${name} PROPERTIES ${properties} TIMEOUT 1800)  # for all of its cases
+  else()
+    gtest_discover_tests(${name} ${discovery_filter} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+  endif()
 endfunction()
 
 add_subdirectory(core)
@@ -96,6 +114,9 @@ target_link_libraries(radar4d_header_check_torch PRIVATE radar4d_model nlohmann_
 target_include_directories(radar4d_header_check_torch PRIVATE ${RADAR4D_ROOT})
 target_precompile_headers(radar4d_header_check_torch REUSE_FROM radar4d_model)
 target_compile_options(radar4d_header_check_torch PRIVATE -fPIC)
+# Parsed and type-checked only (-fsyntax-only): no object file is needed.
+set_target_properties(radar4d_header_check radar4d_header_check_torch PROPERTIES
+  CXX_COMPILER_LAUNCHER ${RADAR4D_ROOT}/cmake/syntax_check_launcher.sh)
 endif()
 
 # The committed meshes are exactly what the committed generator writes.
