@@ -2,13 +2,19 @@
 // metrics of a checkpoint on a split (infer/training/evaluation.hpp), printed as a table of class
 // person (overall, then per tag value) and written as JSON, by default beside the checkpoint as
 // metrics-<split>.json (so evaluating never drops a file into whatever folder the shell is in).
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "app/commands.hpp"
 #include "app/run_options.hpp"
+#include "core/error.hpp"
 #include "infer/model/network_module.hpp"
 
 namespace radar4d::app {
@@ -20,6 +26,27 @@ struct EvalOptions {
   std::string checkpoint;
   std::string out;
 };
+
+// The metrics file's folder must take a file before the evaluation starts, not after it (minutes
+// on a real split): the default folder is the checkpoint's, which for an installed shipped model
+// may be read-only.
+void require_writable_folder(const std::filesystem::path& file) {
+  namespace fs = std::filesystem;
+  const fs::path folder = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  const fs::path probe = folder / (".write-probe." + std::to_string(::getpid()) + ".tmp");
+  if (!ec) {
+    std::ofstream test(probe);
+    if (test) {
+      test.close();
+      fs::remove(probe, ec);
+      return;
+    }
+  }
+  throw UsageError(file.string() + ": cannot write the metrics into " + folder.string() +
+                   (ec ? " (" + ec.message() + ")" : "") + "; choose another --out");
+}
 
 void print_row(const std::string& name, const nlohmann::json& entry) {
   const nlohmann::json& person = entry.at("person");
@@ -35,6 +62,7 @@ int run_eval(EvalOptions& options) {
   request.metrics_out = options.out.empty()
                             ? request.checkpoint.parent_path() / ("metrics-" + request.split + ".json")
                             : std::filesystem::path(options.out);
+  require_writable_folder(request.metrics_out);
   RunReporter reporter(request.run, "eval", "frames");
   const infer::EvalResult result = infer::network_module().evaluate(request);
   reporter.finish();

@@ -315,6 +315,15 @@ TEST_F(ShortRuns, BadInputIsExitCode2NamingTheFileOrOption) {
   expect_bad(run_radar4d("train " + quote(broken) + " " + short_options() + " --max-steps 1 --out " + quote(tmp / "r2")),
              view.string());
   expect_bad(run_radar4d("eval " + quote(broken) + " --checkpoint " + quote(good) + " --split Train"), view.string());
+  // A metrics file whose folder cannot be made (below a regular file) is refused before the
+  // evaluation, not after it: no table is printed.
+  write_text(tmp / "file", "x");
+  const fs::path unwritable = tmp / "file" / "metrics.json";
+  const CommandResult metrics_out =
+      run_radar4d("eval " + dataset + " --checkpoint " + quote(good) + " --split Train --out " + quote(unwritable));
+  expect_bad(metrics_out, unwritable.string());
+  EXPECT_THAT(metrics_out.err, HasSubstr("choose another --out"));
+  EXPECT_THAT(metrics_out.out, ::testing::Not(HasSubstr("class person")));
 }
 
 }  // namespace
