@@ -341,14 +341,8 @@ int generate_dataset(const GenerateRequest& request) {
   }
   fs::create_directories(paths.bookkeeping_folder(), ec);
   if (ec) throw UsageError("cannot create output folder " + root.string() + ": " + ec.message());
-  {
-    // Probe: an output folder we cannot write into fails here, before any frame work.
-    const fs::path probe = paths.bookkeeping_folder() / (".write-probe." + std::to_string(::getpid()) + ".tmp");
-    std::ofstream test(probe);
-    if (!test) throw UsageError("cannot write into output folder " + root.string());
-    test.close();
-    fs::remove(probe, ec);
-  }
+  // An output folder we cannot write into fails here, before any frame work.
+  if (!folder_takes_a_file(paths.bookkeeping_folder())) throw UsageError("cannot write into output folder " + root.string());
   // Shards of one dataset may run at once (a Slurm array), so a shard never removes temporaries
   // (they may be another shard's files in flight; a frame redone overwrites its own, and the
   // merge removes the rest), and the plan goes through a temporary of this process's own.

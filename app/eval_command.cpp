@@ -2,11 +2,8 @@
 // metrics of a checkpoint on a split (infer/training/evaluation.hpp), printed as a table of class
 // person (overall, then per tag value) and written as JSON, by default beside the checkpoint as
 // metrics-<split>.json (so evaluating never drops a file into whatever folder the shell is in).
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <system_error>
@@ -14,6 +11,7 @@
 
 #include "app/commands.hpp"
 #include "app/run_options.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "infer/model/network_module.hpp"
 
@@ -31,19 +29,10 @@ struct EvalOptions {
 // on a real split): the default folder is the checkpoint's, which for an installed shipped model
 // may be read-only.
 void require_writable_folder(const std::filesystem::path& file) {
-  namespace fs = std::filesystem;
-  const fs::path folder = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  const std::filesystem::path folder = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
   std::error_code ec;
-  fs::create_directories(folder, ec);
-  const fs::path probe = folder / (".write-probe." + std::to_string(::getpid()) + ".tmp");
-  if (!ec) {
-    std::ofstream test(probe);
-    if (test) {
-      test.close();
-      fs::remove(probe, ec);
-      return;
-    }
-  }
+  std::filesystem::create_directories(folder, ec);
+  if (!ec && folder_takes_a_file(folder)) return;
   throw UsageError(file.string() + ": cannot write the metrics into " + folder.string() +
                    (ec ? " (" + ec.message() + ")" : "") + "; choose another --out");
 }

@@ -11,6 +11,8 @@
 #include <string_view>
 #include <system_error>
 
+#include <unistd.h>
+
 namespace radar4d {
 
 // The temporary name used while `target` is being written.
@@ -24,6 +26,18 @@ inline bool is_temporary_path(const std::filesystem::path& file) {
   const std::string name = file.filename().string();
   // (No ends_with: app/rosbag_io.cpp includes this header as C++17, for the ROS headers.)
   return name.size() > 5 && name.front() == '.' && name.compare(name.size() - 4, 4, ".tmp") == 0;
+}
+
+// True when a file can be created in `folder` (a probe of this process's own, named as a
+// temporary and removed again): a command refuses an output folder before its work, not after.
+inline bool folder_takes_a_file(const std::filesystem::path& folder) {
+  const std::filesystem::path probe = folder / (".write-probe." + std::to_string(::getpid()) + ".tmp");
+  std::ofstream test(probe);
+  if (!test) return false;
+  test.close();
+  std::error_code ignored;
+  std::filesystem::remove(probe, ignored);
+  return true;
 }
 
 // Renames a finished temporary file onto its target (atomic on POSIX within one filesystem).
