@@ -321,7 +321,18 @@ PcdCloud PcdCloud::read(const fs::path& path) {
   }
   quiet_pcl();
   pcl::PCDReader reader;
-  if (reader.read(impl->file, impl->cloud) != 0) throw InputError(impl->file, 0, "not a readable PCD file");
+  int status = 0;
+  try {
+    status = reader.read(impl->file, impl->cloud);
+  } catch (const std::exception& e) {
+    // PCL's header parser reads on past DATA while the lines look like header lines: binary data
+    // whose first "line" is just DATA makes it index a second word that is not there
+    // (std::out_of_range, which PCL does not catch). The file is well formed; PCL cannot read it.
+    throw InputError(impl->file, impl->header.data_line,
+                     std::string("PCL's reader cannot read this file (") + e.what() +
+                         "): it reads the data after this line as more header lines when the data starts like one");
+  }
+  if (status != 0) throw InputError(impl->file, 0, "not a readable PCD file");
 
   // PCL keeps the header's fields in order; anything else means it read another file than the
   // one checked (changed in between) and nothing below may trust it.

@@ -90,6 +90,12 @@ write("pcd/inf_binary/seq01/000001.pcd",
 write("pcd/compressed_garbage/seq01/000001.pcd",
       pcd_header(data="binary_compressed") + struct.pack("<II", 1000, 100000) + b"\x01\x02garbage")
 write("pcd/points_bomb/seq01/000001.pcd", pcd_header(points=4000000000) + pcd_rows(ROWS))
+# A well-formed file PCL cannot read: PCL's header parser goes on reading lines past DATA while
+# they look like header lines, and a data "line" that is just DATA (the first float's bytes, then
+# a newline as the second float's first byte) makes it index a second word that is not there.
+write("pcd/data_starts_like_a_header_line/seq01/000001.pcd",
+      pcd_header() + pcd_rows([(struct.unpack("<f", b"DATA")[0], struct.unpack("<f", b"\n\0\0\0")[0]) + ROWS[0][2:]] +
+                              ROWS[1:]))
 
 
 # ---------------------------------------------------------------- PNG

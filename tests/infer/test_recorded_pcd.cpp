@@ -707,6 +707,21 @@ TEST(RecordedPcdErrors, NonFiniteValuesAreInputErrorsNamingPointAndField) {
   EXPECT_EQ(read_radar_pcd(tmp / "unused_nan.pcd").size(), 1u);
 }
 
+// PCL's header parser reads on past DATA while lines look like header lines; binary data whose
+// first "line" is just DATA made it throw std::out_of_range out of PCDReader::read (found by
+// fuzz_pcd). The file is well formed, so only the message can say why it is refused.
+TEST(RecordedPcdErrors, DataThatPclReadsAsAHeaderLineIsAnInputError) {
+  TempDir tmp;
+  const fs::path good = tmp / "good.pcd";
+  infer::write_radar_pcd(good, plausible_radar_points());
+  std::string bytes = without_padding(read_bytes(good), 40 * 40);
+  const std::size_t body = bytes.size() - 40 * 40;
+  ASSERT_EQ(bytes.substr(body - 12, 12), "DATA binary\n");
+  bytes.replace(body, 5, "DATA\n");  // x of the first point, then the first byte of its y
+  write_text(tmp / "data_line.pcd", bytes);
+  expect_both_readers_fail(tmp / "data_line.pcd", 11, {"PCL's reader cannot read this file"});
+}
+
 TEST(RecordedPcdErrors, GarbageAndBrokenHeadersAreInputErrors) {
   TempDir tmp;
   std::string garbage;
