@@ -26,6 +26,12 @@ option(RADAR4D_SANITIZE "Build with -fsanitize=address,undefined (clang: and the
 if(RADAR4D_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # -O1 after the build type's -O3 (the last -O wins), as AddressSanitizer's documentation
+  # suggests, for CI time. Measured on 2026-12-21: 8 random sources compiled in 64.7 s against
+  # 70.9 s (LibTorch's gain nothing: their time is parsing), the whole sanitized build took
+  # 1068 s against 1413 s earlier that day, and its tests about as long (2125 s of test time
+  # against 2174 s; the simulator's up to 45 % slower, LibTorch's faster).
+  add_compile_options(-O1)
 endif()
 # GCC 12 reports false -Wrestrict overlaps in std::string concatenation (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
