@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The second build of the test command: the whole project and its test suite compiled by clang 14
 # with AddressSanitizer and UndefinedBehaviorSanitizer (RADAR4D_SANITIZE, every undefined
-# behaviour fatal, compiled at -O1: CMakeLists.txt), plus the libFuzzer targets of tests/fuzz/; then ctest in that build: the test
-# suite against the sanitized binaries, each test program's cases in one process (a sanitized
-# process is slow to start: tests/CMakeLists.txt), and a 30-second run of each fuzz target
-# (label fuzz).
+# behaviour fatal, compiled at -O1: CMakeLists.txt), plus the libFuzzer targets of tests/fuzz/;
+# then ctest in that build: the test suite against the sanitized binaries, each test program's
+# cases in one process (a sanitized process is slow to start: tests/CMakeLists.txt), and a
+# 30-second run of each fuzz target (label fuzz).
 #
 #   scripts/sanitized_checks.sh [BUILD_DIR]      (default build-asan; after scripts/setup.sh)
 #
