@@ -471,6 +471,7 @@ void cells_sse2(const Binner& bn, const FloatBinning& fb, const ProjectedPoint* 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define RADAR4D_HEATMAP_AVX2 1
 std::atomic<bool> force_baseline{false};  // use_baseline_kernels_for_testing
+std::atomic<int> forced_phase{-1};         // use_horizontal_phase_for_testing
 
 __attribute__((target("avx2"))) void cells_avx2(const Binner& bn, const FloatBinning& fb, const ProjectedPoint* p,
                                                  std::size_t begin, std::size_t end, PointCells& pc, double& largest) {
@@ -670,17 +671,19 @@ inline void vertical_row(const double* __restrict s0, const double* __restrict s
 // outputs): where four consecutive outputs read at most four consecutive inputs, those four
 // are one load, and S[s] and S[s + 1] of each output are two permutations of it (AVX2's
 // vpermps, on the doubles' halves); then the same multiply and add per value as
-// horizontal_row. Outputs from 4 · groups on (the copied ones among them) take horizontal_row's
-// arithmetic one by one.
+// horizontal_row. Outputs before `first` and from first + 4 · groups on (the copied ones among
+// them) take horizontal_row's arithmetic one by one.
 struct PermutedGroups {
+  int first = 0;                          // the first output of group 0
   int groups = 0;
   std::vector<int> load_from;             // per group: the first of the four inputs loaded
   std::vector<std::int32_t> lower, upper;  // per group, 8 float lanes: S[s] and S[s + 1] in the load
 };
 
-PermutedGroups permuted_groups(const AxisTable& t) {
+PermutedGroups permuted_groups(const AxisTable& t, int first) {
   PermutedGroups pg;
-  for (int dx = 0; dx + 3 < t.copy_from && t.src >= 4; dx += 4) {
+  pg.first = first;
+  for (int dx = first; dx + 3 < t.copy_from && t.src >= 4; dx += 4) {
     const int from = std::min(t.offset[dx], t.src - 4);
     bool fits = true;
     for (int k = 0; k < 4; ++k) fits = fits && t.offset[dx + k] >= from && t.offset[dx + k] + 1 <= from + 3;
@@ -705,21 +708,32 @@ inline void horizontal_row_tail(const double* __restrict s, double* __restrict d
 
 #ifdef RADAR4D_HEATMAP_AVX2
 // `rows` rows of `src` (t.src wide) through the table into `dst` (t.dst wide), two rows per
-// step so that they share the loads of the permutations and weights.
+// step so that they share the loads of the permutations and weights. `by_phase[k]` are the
+// groups that start at output 2k: a row 16 bytes past a 32-byte boundary (malloc's large blocks
+// are) computes its first two outputs one by one and then takes the groups of phase 1, so that
+// every group is one aligned 32-byte store, where it was two 16-byte stores so as not to split
+// cache lines (see vertical_row); a few per cent faster on RA and DA (README, benchmarks).
 __attribute__((target("avx2"))) void horizontal_rows_avx2(const double* __restrict src, int rows, const AxisTable& t,
-                                                           const PermutedGroups& pg, double* __restrict dst) {
+                                                           const std::array<PermutedGroups, 2>& by_phase,
+                                                           double* __restrict dst) {
+  const std::size_t sw = static_cast<std::size_t>(t.src), dw = static_cast<std::size_t>(t.dst);
+  // Every row has row 0's alignment when a row is a whole number of 32-byte blocks; then rows 16
+  // bytes off take phase 1. Any other layout stores each group in 16-byte halves.
+  const std::uintptr_t misalignment = reinterpret_cast<std::uintptr_t>(dst) & 31;
+  const bool rows_alike = (dw & 3) == 0;
+  const int forced = forced_phase.load(std::memory_order_relaxed);
+  const int phase = forced >= 0 ? forced : (rows_alike && misalignment == 16 ? 1 : 0);
+  const bool halves = !rows_alike || misalignment != static_cast<std::uintptr_t>(16 * phase);
+  const PermutedGroups& pg = by_phase[phase];
   // The tables as local pointers: the vector stores may alias anything, so members would be
   // reloaded after every store.
-  const int groups = pg.groups;
+  const int groups = pg.groups, first = pg.first;
   const int* __restrict const load_from = pg.load_from.data();
   const std::int32_t* __restrict const lower = pg.lower.data();
   const std::int32_t* __restrict const upper = pg.upper.data();
-  const double* __restrict const w0 = t.w0.data();
-  const double* __restrict const w1 = t.w1.data();
-  const std::size_t sw = static_cast<std::size_t>(t.src), dw = static_cast<std::size_t>(t.dst);
-  // One output group of row s into d. A row not 32-byte aligned is stored in 16-byte halves, so
-  // that no store splits a cache line (see vertical_row).
-  bool halves = false;
+  const double* __restrict const w0 = t.w0.data() + first;
+  const double* __restrict const w1 = t.w1.data() + first;
+  // One output group of row s into d (d already advanced to the group's first output).
   auto group = [&](const double* s, double* d, int g, __m256i lo, __m256i up, __m256d a, __m256d b)
       __attribute__((always_inline, target("avx2"))) {
     const __m256 in = _mm256_castpd_ps(_mm256_loadu_pd(s + load_from[g]));
@@ -733,36 +747,46 @@ __attribute__((target("avx2"))) void horizontal_rows_avx2(const double* __restri
       _mm256_storeu_pd(d + 4 * g, out);
     }
   };
+  // The outputs before the first group, as horizontal_row computes them.
+  auto head = [&](const double* s, double* d) {
+    for (int dx = 0; dx < first; ++dx) d[dx] = s[t.offset[dx]] * t.w0[dx] + s[t.offset[dx] + 1] * t.w1[dx];
+  };
   int y = 0;
   for (; y + 1 < rows; y += 2) {  // two rows per step share the loads of the tables
     const double* const s0 = src + y * sw;
     double* const d0 = dst + y * dw;
-    halves = (reinterpret_cast<std::uintptr_t>(d0) & 31) != 0 || (dw & 3) != 0;
+    head(s0, d0);
+    head(s0 + sw, d0 + dw);
     for (int g = 0; g < groups; ++g) {
       const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(lower + 8 * g));
       const __m256i up = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(upper + 8 * g));
       const __m256d a = _mm256_loadu_pd(w0 + 4 * g), b = _mm256_loadu_pd(w1 + 4 * g);
-      group(s0, d0, g, lo, up, a, b);
-      group(s0 + sw, d0 + dw, g, lo, up, a, b);
+      group(s0, d0 + first, g, lo, up, a, b);
+      group(s0 + sw, d0 + dw + first, g, lo, up, a, b);
     }
-    horizontal_row_tail(s0, d0, t, 4 * groups);
-    horizontal_row_tail(s0 + sw, d0 + dw, t, 4 * groups);
+    horizontal_row_tail(s0, d0, t, first + 4 * groups);
+    horizontal_row_tail(s0 + sw, d0 + dw, t, first + 4 * groups);
   }
   for (; y < rows; ++y) {
-    halves = (reinterpret_cast<std::uintptr_t>(dst + y * dw) & 31) != 0;
+    const double* const s0 = src + y * sw;
+    double* const d0 = dst + y * dw;
+    head(s0, d0);
     for (int g = 0; g < groups; ++g)
-      group(src + y * sw, dst + y * dw, g, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(lower + 8 * g)),
+      group(s0, d0 + first, g, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(lower + 8 * g)),
             _mm256_loadu_si256(reinterpret_cast<const __m256i*>(upper + 8 * g)), _mm256_loadu_pd(w0 + 4 * g),
             _mm256_loadu_pd(w1 + 4 * g));
-    horizontal_row_tail(src + y * sw, dst + y * dw, t, 4 * groups);
+    horizontal_row_tail(s0, d0, t, first + 4 * groups);
   }
 }
 #endif
 
 // The horizontal pass of `rows` rows with the kernel the CPU runs best.
-void horizontal_rows(const double* src, int rows, const AxisTable& t, const PermutedGroups& pg, double* dst) {
+void horizontal_rows(const double* src, int rows, const AxisTable& t, const std::array<PermutedGroups, 2>& by_phase,
+                     double* dst) {
 #ifdef RADAR4D_HEATMAP_AVX2
-  if (have_avx2()) return horizontal_rows_avx2(src, rows, t, pg, dst);
+  if (have_avx2()) return horizontal_rows_avx2(src, rows, t, by_phase, dst);
+#else
+  (void)by_phase;
 #endif
   for (int y = 0; y < rows; ++y)
     horizontal_row(src + static_cast<std::size_t>(y) * t.src, dst + static_cast<std::size_t>(y) * t.dst, t);
@@ -777,8 +801,9 @@ const AxisTable& cached_horizontal(int src, int dst) {
   throw std::logic_error("cached_horizontal: no table for " + std::to_string(src) + " -> " + std::to_string(dst));
 }
 
-const PermutedGroups& cached_groups(int src, int dst) {
-  static const PermutedGroups g44 = permuted_groups(cached_horizontal(kAzimuthBins, 128));
+const std::array<PermutedGroups, 2>& cached_groups(int src, int dst) {
+  static const std::array<PermutedGroups, 2> g44 = {permuted_groups(cached_horizontal(kAzimuthBins, 128), 0),
+                                                    permuted_groups(cached_horizontal(kAzimuthBins, 128), 2)};
   if (src == kAzimuthBins && dst == 128) return g44;
   throw std::logic_error("cached_groups: no table for " + std::to_string(src) + " -> " + std::to_string(dst));
 }
@@ -1105,6 +1130,15 @@ HeatmapSet project_heatmaps(std::span<const ProjectedPoint> points, const PointS
   HeatmapSet out;
   project_heatmaps_into(points, stats, realization, out, image);
   return out;
+}
+
+void use_horizontal_phase_for_testing(int phase) {
+#ifdef RADAR4D_HEATMAP_AVX2
+  if (phase < -1 || phase > 1) throw std::invalid_argument("use_horizontal_phase_for_testing: phase " + std::to_string(phase));
+  forced_phase.store(phase, std::memory_order_relaxed);
+#else
+  (void)phase;
+#endif
 }
 
 void use_baseline_kernels_for_testing(bool baseline) {

@@ -172,6 +172,11 @@ void project_heatmaps_into(std::span<const ProjectedPoint> points, const PointSt
 // The binning runs an AVX2 kernel where the CPU has AVX2 (chosen at run time; the same bits as
 // the baseline SSE2 kernel). true: the SSE2 kernel everywhere, so tests can compare the two.
 void use_baseline_kernels_for_testing(bool baseline);
+// The AVX2 horizontal pass (RA, DA, EA's first pass) starts its four-output groups at output 0,
+// or at output 2 where a row begins 16 bytes past a 32-byte boundary, so that the groups are
+// aligned stores. 0 or 1 forces groups from output 0 or 2 whatever the alignment (the same bits,
+// so tests can check both); -1 goes back to choosing by alignment.
+void use_horizontal_phase_for_testing(int phase);
 
 // Radar-frame points into the thermal image with the pinhole model (no distortion): u = fx·x/z + cx,
 // v = fy·y/z + cy in the optical frame, computed in double and stored as float. Points at or

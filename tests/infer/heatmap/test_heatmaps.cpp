@@ -513,8 +513,17 @@ TEST(ProjectHeatmaps, ThreadsAndKernelsGiveTheSameBits) {
       const HeatmapSet raw_baseline = bin_points(pts, stats, realization);
       use_baseline_kernels_for_testing(false);
       const HeatmapSet raw = bin_points(pts, stats, realization);
+      // Both starting outputs of the AVX2 horizontal pass's groups, whatever the grids' alignment.
+      std::array<HeatmapSet, 2> by_phase;
+      for (int phase : {0, 1}) {
+        use_horizontal_phase_for_testing(phase);
+        project_heatmaps_into(pts, stats, realization, by_phase[phase], {}, HeatmapThreads::kOne);
+      }
+      use_horizontal_phase_for_testing(-1);
       for (View view : kViews) {
         const std::string what = name + " " + std::string(short_name(view)) + " n=" + std::to_string(pts.size());
+        EXPECT_TRUE(same_bits(by_phase[0][view], one_baseline[view])) << what << " phase 0";
+        EXPECT_TRUE(same_bits(by_phase[1][view], one_baseline[view])) << what << " phase 1";
         EXPECT_TRUE(same_bits(raw[view], raw_baseline[view])) << what;
         EXPECT_TRUE(same_bits(one[view], expected[view])) << what;
         EXPECT_TRUE(same_bits(two[view], expected[view])) << what;
