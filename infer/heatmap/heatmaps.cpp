@@ -699,11 +699,11 @@ PermutedGroups permuted_groups(const AxisTable& t, int first) {
   return pg;
 }
 
-// The outputs [from, dst) of one row, as horizontal_row computes them.
-inline void horizontal_row_tail(const double* __restrict s, double* __restrict d, const AxisTable& t, int from) {
+// The outputs [from, to) of one row, as horizontal_row computes them.
+inline void horizontal_outputs(const double* __restrict s, double* __restrict d, const AxisTable& t, int from, int to) {
   int dx = from;
-  for (; dx < t.copy_from; ++dx) d[dx] = s[t.offset[dx]] * t.w0[dx] + s[t.offset[dx] + 1] * t.w1[dx];
-  for (; dx < t.dst; ++dx) d[dx] = s[t.offset[dx]];
+  for (; dx < std::min(to, t.copy_from); ++dx) d[dx] = s[t.offset[dx]] * t.w0[dx] + s[t.offset[dx] + 1] * t.w1[dx];
+  for (; dx < to; ++dx) d[dx] = s[t.offset[dx]];
 }
 
 #ifdef RADAR4D_HEATMAP_AVX2
@@ -747,16 +747,12 @@ __attribute__((target("avx2"))) void horizontal_rows_avx2(const double* __restri
       _mm256_storeu_pd(d + 4 * g, out);
     }
   };
-  // The outputs before the first group, as horizontal_row computes them.
-  auto head = [&](const double* s, double* d) {
-    for (int dx = 0; dx < first; ++dx) d[dx] = s[t.offset[dx]] * t.w0[dx] + s[t.offset[dx] + 1] * t.w1[dx];
-  };
   int y = 0;
   for (; y + 1 < rows; y += 2) {  // two rows per step share the loads of the tables
     const double* const s0 = src + y * sw;
     double* const d0 = dst + y * dw;
-    head(s0, d0);
-    head(s0 + sw, d0 + dw);
+    horizontal_outputs(s0, d0, t, 0, first);
+    horizontal_outputs(s0 + sw, d0 + dw, t, 0, first);
     for (int g = 0; g < groups; ++g) {
       const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(lower + 8 * g));
       const __m256i up = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(upper + 8 * g));
@@ -764,18 +760,18 @@ __attribute__((target("avx2"))) void horizontal_rows_avx2(const double* __restri
       group(s0, d0 + first, g, lo, up, a, b);
       group(s0 + sw, d0 + dw + first, g, lo, up, a, b);
     }
-    horizontal_row_tail(s0, d0, t, first + 4 * groups);
-    horizontal_row_tail(s0 + sw, d0 + dw, t, first + 4 * groups);
+    horizontal_outputs(s0, d0, t, first + 4 * groups, t.dst);
+    horizontal_outputs(s0 + sw, d0 + dw, t, first + 4 * groups, t.dst);
   }
   for (; y < rows; ++y) {
     const double* const s0 = src + y * sw;
     double* const d0 = dst + y * dw;
-    head(s0, d0);
+    horizontal_outputs(s0, d0, t, 0, first);
     for (int g = 0; g < groups; ++g)
       group(s0, d0 + first, g, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(lower + 8 * g)),
             _mm256_loadu_si256(reinterpret_cast<const __m256i*>(upper + 8 * g)), _mm256_loadu_pd(w0 + 4 * g),
             _mm256_loadu_pd(w1 + 4 * g));
-    horizontal_row_tail(s0, d0, t, first + 4 * groups);
+    horizontal_outputs(s0, d0, t, first + 4 * groups, t.dst);
   }
 }
 #endif
