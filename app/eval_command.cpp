@@ -39,9 +39,11 @@ void require_writable_folder(const std::filesystem::path& file) {
 
 void print_row(const std::string& name, const nlohmann::json& entry) {
   const nlohmann::json& person = entry.at("person");
-  std::printf("%-32s %7lld %8.4f %8.4f %10.4f %8.4f\n", name.c_str(), static_cast<long long>(entry.at("frames").get<std::int64_t>()),
-              person.at("dice").get<double>(), person.at("iou").get<double>(), person.at("precision").get<double>(),
-              person.at("recall").get<double>());
+  const nlohmann::json& oracle = entry.at("resolution_oracle").at("person");
+  std::printf("%-32s %7lld %8.4f %8.4f %10.4f %8.4f %12.4f %11.4f\n", name.c_str(),
+              static_cast<long long>(entry.at("frames").get<std::int64_t>()), person.at("dice").get<double>(),
+              person.at("iou").get<double>(), person.at("precision").get<double>(), person.at("recall").get<double>(),
+              oracle.at("dice").get<double>(), oracle.at("iou").get<double>());
 }
 
 int run_eval(EvalOptions& options) {
@@ -58,13 +60,15 @@ int run_eval(EvalOptions& options) {
 
   const nlohmann::json& metrics = result.metrics;
   std::printf("class person, split %s\n", request.split.c_str());
-  std::printf("%-32s %7s %8s %8s %10s %8s\n", "", "frames", "dice", "iou", "precision", "recall");
+  std::printf("%-32s %7s %8s %8s %10s %8s %12s %11s\n", "", "frames", "dice", "iou", "precision", "recall", "oracle dice",
+              "oracle iou");
   print_row("all", metrics);
   if (metrics.contains("by")) {
     for (const std::string& tag : request.by) {
       for (const auto& [value, entry] : metrics.at("by").at(tag).items()) print_row(tag + "=" + value, entry);
     }
   }
+  std::printf("oracle: what the EA view's 28 x 44 cells allow a perfect detector (resolution_oracle in the metrics)\n");
   std::printf("metrics written to %s\n", request.metrics_out.string().c_str());
   std::fflush(stdout);
   return 0;

@@ -9,6 +9,7 @@ add_library(radar4d_infer_data
   dataset/npy.cpp
   dataset/dataset4d.cpp
   metrics/segmentation_metrics.cpp
+  metrics/resolution_oracle.cpp
   io/png_stored.cpp
 )
 # The heatmaps are bit-identical to OpenCV and NumPy only without fused multiply-adds.

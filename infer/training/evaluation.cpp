@@ -11,6 +11,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "infer/dataset/dataset4d.hpp"
+#include "infer/metrics/resolution_oracle.hpp"
 #include "infer/metrics/segmentation_metrics.hpp"
 #include "infer/model/checkpoint.hpp"
 #include "infer/training/batch_tensors.hpp"
@@ -60,8 +61,10 @@ EvalResult evaluate_tmva4d(const EvalRequest& request) {
       normalisation_for(checkpoint.meta, request.checkpoint.string(), dataset, request.run.notice);
   checkpoint.net->to(device);
 
-  // One matrix per sequence; the split's and each tag value's are sums of them.
+  // One matrix (and resolution oracle) per sequence; the split's and each tag value's are sums of them.
   std::map<std::string, ConfusionMatrix> by_sequence;
+  const ResolutionOracle no_masks_yet;
+  std::map<std::string, ResolutionOracle> oracle_by_sequence;
   std::map<std::string, std::size_t> frames_by_sequence;
   const std::vector<BatchRange> batches = make_batches(samples, request.batch_size);
   std::size_t done = 0;
@@ -74,6 +77,8 @@ EvalResult evaluate_tmva4d(const EvalRequest& request) {
                           auto [matrix, inserted] = by_sequence.try_emplace(sequence, 2);
                           matrix->second.add(std::span(batch.masks).subspan(b * pixels, pixels),
                                              std::span(predicted).subspan(b * pixels, pixels));
+                          oracle_by_sequence.try_emplace(sequence, no_masks_yet)
+                              .first->second.add(std::span(batch.masks).subspan(b * pixels, pixels));
                           ++frames_by_sequence[sequence];
                         }
                         done += batch.size();
@@ -83,7 +88,10 @@ EvalResult evaluate_tmva4d(const EvalRequest& request) {
 
   ConfusionMatrix total(2);
   for (const auto& [sequence, matrix] : by_sequence) total.add(matrix);
+  ResolutionOracle total_oracle = no_masks_yet;
+  for (const auto& [sequence, oracle] : oracle_by_sequence) total_oracle.add(oracle);
   json metrics = metrics_json(total, samples.size());
+  metrics["resolution_oracle"] = to_json(total_oracle.best());
   metrics["split"] = request.split;
   metrics["checkpoint"] = request.checkpoint.string();
   metrics["dataset"] = dataset.root.string();
@@ -91,14 +99,19 @@ EvalResult evaluate_tmva4d(const EvalRequest& request) {
     json by = json::object();
     for (const std::string& tag : request.by) {
       std::map<std::string, ConfusionMatrix> matrices;
+      std::map<std::string, ResolutionOracle> oracles;
       std::map<std::string, std::size_t> counts;
       for (const auto& [sequence, matrix] : by_sequence) {
         const std::string value = tag_value(dataset, sequence, tag);
         matrices.try_emplace(value, 2).first->second.add(matrix);
+        oracles.try_emplace(value, no_masks_yet).first->second.add(oracle_by_sequence.at(sequence));
         counts[value] += frames_by_sequence.at(sequence);
       }
       json values = json::object();
-      for (const auto& [value, matrix] : matrices) values[value] = metrics_json(matrix, counts.at(value));
+      for (const auto& [value, matrix] : matrices) {
+        values[value] = metrics_json(matrix, counts.at(value));
+        values[value]["resolution_oracle"] = to_json(oracles.at(value).best());
+      }
       by[tag] = values;
     }
     metrics["by"] = by;

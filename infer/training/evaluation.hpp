@@ -7,7 +7,11 @@
 // metrics (written atomically to metrics_out when set):
 //   {"person": {"dice", "iou", "precision", "recall"}, "background": {...}, "frames": N,
 //    "split": ..., "checkpoint": ..., "dataset": ...,
-//    "by": {tag: {value: {"person": {...}, "background": {...}, "frames": n}}}}   (with --by)
+//    "resolution_oracle": {"threshold": t, "person": {...}},
+//    "by": {tag: {value: {"person": {...}, "background": {...}, "frames": n,
+//                         "resolution_oracle": {...}}}}}   (with --by)
+// resolution_oracle: the person metrics of the EA view's resolution oracle on the same masks
+// (infer/metrics/resolution_oracle.hpp), the most the representation allows.
 // Sequences without the tag are counted under the value "(none)", so each tag's frames add up
 // to N.
 #pragma once

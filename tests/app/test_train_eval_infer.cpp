@@ -21,6 +21,7 @@ using ::testing::HasSubstr;
 
 const fs::path kScenes = fs::path(RADAR4D_SOURCE_DIR) / "scenes";
 const fs::path kPredictionChecker = fs::path(RADAR4D_SOURCE_DIR) / "tests/app/check_predictions.py";
+const fs::path kOraclePeer = fs::path(RADAR4D_SOURCE_DIR) / "tests/infer/metrics/resolution_oracle_peer.py";
 
 // The acceptance run's options, chosen from measured runs on this dataset (2-core machine shared
 // with other work): Adam at 1e-2 decayed ×0.8 every 2 epochs with batch 2 reaches person Dice
@@ -176,6 +177,26 @@ void AcceptanceRun::check_eval_table_and_tags() const {
   }
   EXPECT_EQ(metrics.at("frames"), 6) << "two sequences of 5 frames, T = 3";
   EXPECT_EQ(metrics.at("by").at("action").at("stand").at("frames"), 6);
+
+  // The resolution oracle: in the table's "all" row, in the file for the split and each tag value,
+  // and the same as the NumPy oracle computes from the split's evaluated annotations.
+  const nlohmann::json& oracle = metrics.at("resolution_oracle");
+  std::smatch oracle_row;
+  ASSERT_TRUE(std::regex_search(eval.out, oracle_row, std::regex(R"(\nall(\s+[0-9.]+){5}\s+([0-9.]+)\s+([0-9.]+)\n)"))) << eval.out;
+  EXPECT_NEAR(std::stod(oracle_row[2]), oracle.at("person").at("dice").get<double>(), 5e-5);
+  EXPECT_NEAR(std::stod(oracle_row[3]), oracle.at("person").at("iou").get<double>(), 5e-5);
+  for (const auto& [value, entry] : metrics.at("by").at("environment").items()) {
+    const double dice = entry.at("resolution_oracle").at("person").at("dice").get<double>();
+    EXPECT_GT(dice, 0.0) << value;
+    EXPECT_LE(dice, 1.0) << value;
+  }
+  const CommandResult peer = run_command(std::string(RADAR4D_PYTHON) + " " + quote(kOraclePeer) + " dataset " +
+                                         quote(mixed_dir() / "Dataset4d") + " all 3");
+  ASSERT_EQ(peer.exit_code, 0) << peer.err;
+  const nlohmann::json peer_best = nlohmann::json::parse(peer.out).at("best");
+  EXPECT_EQ(oracle.at("threshold").get<double>(), peer_best.at("threshold").get<double>());
+  EXPECT_NEAR(oracle.at("person").at("dice").get<double>(), peer_best.at("dice").get<double>(), 1e-12);
+  EXPECT_NEAR(oracle.at("person").at("iou").get<double>(), peer_best.at("iou").get<double>(), 1e-12);
 
   // Without --out the metrics go beside the checkpoint.
   const CommandResult beside =
