@@ -27,6 +27,7 @@
 #include "infer/dataset/dataset4d.hpp"
 #include "infer/heatmap/heatmaps.hpp"
 #include "infer/io/png_codec.hpp"
+#include "infer/metrics/resolution_oracle.hpp"
 #include "render/frame_folder.hpp"
 #include "render/layouts.hpp"
 #include "render/panels.hpp"
@@ -240,6 +241,7 @@ LiveResult run_live_scenario(const LiveRequest& live) {
   std::vector<double> images_ms, rendering_ms, display_ms;
   std::vector<Clock::time_point> perceived_at;
   infer::ConfusionMatrix matrix(2);
+  infer::ResolutionOracle oracle;
   cv::Mat3b last_strip;
   int last_shown = -1;
   const Clock::time_point start = Clock::now();
@@ -296,6 +298,7 @@ LiveResult run_live_scenario(const LiveRequest& live) {
         perceived_at.push_back(done);
         if (frame.predicted) {
           matrix.add(frame.truth_mask, *frame.predicted);
+          oracle.add(frame.truth_mask);
           result.predicted_frames.push_back(frame.index);
           std::vector<std::uint8_t> png(frame.predicted->size());
           std::transform(frame.predicted->begin(), frame.predicted->end(), png.begin(),
@@ -374,6 +377,7 @@ LiveResult run_live_scenario(const LiveRequest& live) {
 
   result.person = matrix.metrics(1);
   result.metrics = infer::metrics_json(matrix, result.predicted_frames.size());
+  result.metrics["resolution_oracle"] = infer::to_json(oracle.best());
   result.metrics["scene"] = request.scene.string();
   result.metrics["checkpoint"] = request.checkpoint.string();
   result.metrics["variant"] = result.model.variant;

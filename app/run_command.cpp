@@ -33,6 +33,13 @@ struct MainJobOptions {
   RosbagCommandLine rosbag;
 };
 
+// The line under the person metrics: metrics.json's resolution_oracle, the yardstick they read against.
+void print_resolution_oracle(const nlohmann::json& metrics) {
+  const nlohmann::json& oracle = metrics.at("resolution_oracle").at("person");
+  std::printf("resolution oracle dice %.4f  iou %.4f  (what the EA view's 28 x 44 cells allow a perfect detector)\n",
+              oracle.at("dice").get<double>(), oracle.at("iou").get<double>());
+}
+
 int run_live(const ScenarioRequest& request, std::optional<double> rate_hz) {
   const LiveResult result = run_live_scenario({request, rate_hz});
   const infer::ClassMetrics& person = result.person;
@@ -44,6 +51,7 @@ int run_live(const ScenarioRequest& request, std::optional<double> rate_hz) {
   std::printf("viewer: %d of %d frames shown, %.2f Hz\n", result.shown_frames, result.frames, result.shown_hz);
   std::printf("person dice %.4f  iou %.4f  precision %.4f  recall %.4f\n", person.dice, person.iou, person.precision,
               person.recall);
+  print_resolution_oracle(result.metrics);
   std::printf("wrote %s, %s and %s\n", (request.out / "strip.png").string().c_str(),
               (request.out / "metrics.json").string().c_str(), (request.out / "live.json").string().c_str());
   std::fflush(stdout);
@@ -72,6 +80,7 @@ int run_main_job(const MainJobOptions& options) {
               result.predicted_frames.back());
   std::printf("person dice %.4f  iou %.4f  precision %.4f  recall %.4f\n", person.dice, person.iou, person.precision,
               person.recall);
+  print_resolution_oracle(result.metrics);
   std::printf("wrote %s and %s\n", (request.out / "strip.png").string().c_str(), (request.out / "metrics.json").string().c_str());
   std::fflush(stdout);
   return 0;

@@ -16,6 +16,7 @@
 #include "core/frame_naming.hpp"
 #include "infer/dataset/dataset4d.hpp"
 #include "infer/io/png_codec.hpp"
+#include "infer/metrics/resolution_oracle.hpp"
 #include "render/frame_folder.hpp"
 #include "render/layouts.hpp"
 
@@ -121,6 +122,7 @@ ScenarioResult run_scenario(const ScenarioRequest& request) {
   const std::string sequence = sequence_predictions.filename().string();
   if (!dataset.frames.count(sequence)) throw std::runtime_error("inference wrote sequence " + sequence + ", not in the projection");
   infer::ConfusionMatrix matrix(2);
+  infer::ResolutionOracle oracle;
   std::vector<int>& predicted = result.predicted_frames;
   const std::vector<std::string>& names = dataset.frames.at(sequence);
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -131,7 +133,9 @@ ScenarioResult run_scenario(const ScenarioRequest& request) {
     const infer::Gray8Pixels mask = infer::read_gray8_png(mask_file, "predicted mask");
     std::vector<std::uint8_t> prediction(mask.samples.size());
     std::transform(mask.samples.begin(), mask.samples.end(), prediction.begin(), [](std::uint8_t v) { return v > 0 ? 1 : 0; });
-    matrix.add(infer::read_mask(dataset, sequence, names[i]), prediction);
+    const std::vector<std::uint8_t> truth = infer::read_mask(dataset, sequence, names[i]);
+    matrix.add(truth, prediction);
+    oracle.add(truth);
     fs::rename(mask_file, folder / "mask_pred.png");
     fs::rename(sequence_predictions / (names[i] + ".probs.npy"), folder / "probs.npy");
     predicted.push_back(frame);
@@ -141,6 +145,7 @@ ScenarioResult run_scenario(const ScenarioRequest& request) {
   result.person = matrix.metrics(1);
   nlohmann::json& metrics = result.metrics;
   metrics = infer::metrics_json(matrix, predicted.size());
+  metrics["resolution_oracle"] = infer::to_json(oracle.best());
   metrics["scene"] = request.scene.string();
   metrics["checkpoint"] = checkpoint.string();
   metrics["variant"] = result.model.variant;

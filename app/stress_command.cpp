@@ -1,8 +1,9 @@
 // radar4d stress SWEEP --checkpoint CKPT --out DIR: every point of a sweep (sim/scene/sweep_file.hpp)
 // run as `radar4d run` runs a scene (app/scenario_run.hpp) into DIR/points/<NN>/, then the
 // report: DIR/report.json, report.md and report.html with the table (person Dice, IoU,
-// precision and recall per point), per axis a PNG plot of Dice, IoU and recall against the
-// swept value (the mean over the other axes' values in a grid), and the strips of the worst
+// precision and recall per point, and the Dice of the EA view's resolution oracle on the same
+// frames: infer/metrics/resolution_oracle.hpp), per axis a PNG plot of those Dices, IoU and recall
+// against the swept value (the mean over the other axes' values in a grid), and the strips of the worst
 // points (lowest person Dice) as DIR/worst-<k>.png. On a cluster each job-array task runs one
 // point (--point K) and a last job writes the report from the points' files (--report).
 #include <spdlog/spdlog.h>
@@ -61,6 +62,7 @@ struct PointResult {
   std::vector<std::string> shown;  // per axis
   std::size_t frames = 0;
   infer::ClassMetrics person;
+  std::optional<double> oracle_dice;  // the resolution oracle's (absent from runs before it)
   fs::path folder;
   std::optional<LivePointFigures> live;
 };
@@ -106,11 +108,13 @@ std::string html_escape(const std::string& text) {
 
 // Per axis value, the mean of a metric over the points with that value.
 std::vector<double> axis_means(const sim::Sweep& sweep, const std::vector<PointResult>& results, std::size_t axis,
-                               double (*metric)(const infer::ClassMetrics&)) {
+                               double (*metric)(const PointResult&)) {
   std::vector<double> sum(sweep.axes[axis].shown.size(), 0.0), count(sweep.axes[axis].shown.size(), 0.0);
   for (std::size_t p = 0; p < results.size(); ++p) {
     const std::size_t v = sweep.points[p].value_index[axis];
-    sum[v] += metric(results[p].person);
+    const double value = metric(results[p]);
+    if (value != value) continue;  // NaN: not known for this point
+    sum[v] += value;
     count[v] += 1;
   }
   for (std::size_t v = 0; v < sum.size(); ++v) sum[v] = count[v] > 0 ? sum[v] / count[v] : std::numeric_limits<double>::quiet_NaN();
@@ -143,9 +147,9 @@ Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& resu
     html << "<th>" << html_escape(axis.label) << "</th>";
   }
   const bool live = !results.empty() && results.front().live;
-  md << " frames | dice | iou | precision | recall |" << (live ? " achieved Hz | p95 latency ms |" : "") << "\n"
-     << rule << " --- | --- | --- | --- | --- |" << (live ? " --- | --- |" : "") << "\n";
-  html << "<th>frames</th><th>dice</th><th>iou</th><th>precision</th><th>recall</th>"
+  md << " frames | dice | iou | precision | recall | oracle dice |" << (live ? " achieved Hz | p95 latency ms |" : "") << "\n"
+     << rule << " --- | --- | --- | --- | --- | --- |" << (live ? " --- | --- |" : "") << "\n";
+  html << "<th>frames</th><th>dice</th><th>iou</th><th>precision</th><th>recall</th><th>oracle dice</th>"
        << (live ? "<th>achieved Hz</th><th>p95 latency ms</th>" : "") << "</tr>\n";
   r.json["sweep"] = sweep.file.string();
   r.json["base"] = sweep.base.string();
@@ -160,10 +164,11 @@ Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& resu
       html << "<td>" << html_escape(p.shown[a]) << "</td>";
       entry["values"][sweep.axes[a].label] = p.shown[a];
     }
+    const std::string oracle = p.oracle_dice ? fixed4(*p.oracle_dice) : std::string("n/a");
     md << " " << p.frames << " | " << fixed4(p.person.dice) << " | " << fixed4(p.person.iou) << " | "
-       << fixed4(p.person.precision) << " | " << fixed4(p.person.recall) << " |";
+       << fixed4(p.person.precision) << " | " << fixed4(p.person.recall) << " | " << oracle << " |";
     html << "<td>" << p.frames << "</td><td>" << fixed4(p.person.dice) << "</td><td>" << fixed4(p.person.iou) << "</td><td>"
-         << fixed4(p.person.precision) << "</td><td>" << fixed4(p.person.recall) << "</td>";
+         << fixed4(p.person.precision) << "</td><td>" << fixed4(p.person.recall) << "</td><td>" << oracle << "</td>";
     if (p.live) {
       char figures[64];
       std::snprintf(figures, sizeof figures, "%.2f | %.1f", p.live->achieved_hz, p.live->end_to_end_p95_ms);
@@ -176,6 +181,7 @@ Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& resu
     html << "</tr>\n";
     entry["frames"] = p.frames;
     entry["person"] = infer::to_json(p.person);
+    if (p.oracle_dice) entry["oracle_dice"] = *p.oracle_dice;
     entry["folder"] = fs::relative(p.folder, out).string();
     r.json["points"].push_back(entry);
   }
@@ -277,6 +283,9 @@ int run_stress(const StressOptions& options) {
       result.person.iou = person.at("iou").get<double>();
       result.person.precision = person.at("precision").get<double>();
       result.person.recall = person.at("recall").get<double>();
+      if (metrics.contains("resolution_oracle")) {
+        result.oracle_dice = metrics.at("resolution_oracle").at("person").at("dice").get<double>();
+      }
       if (fs::is_regular_file(result.folder / "live.json", ec)) {
         const nlohmann::json live = nlohmann::json::parse(read_text_file(result.folder / "live.json"));
         result.live = LivePointFigures{live.at("achieved_hz").get<double>(),
@@ -292,9 +301,13 @@ int run_stress(const StressOptions& options) {
   for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
     const sim::SweepAxis& axis = sweep.axes[a];
     const std::vector<render::PlotSeries> series = {
-        {"Dice", axis_means(sweep, results, a, [](const infer::ClassMetrics& m) { return m.dice; }), cv::Scalar(40, 150, 40)},
-        {"IoU", axis_means(sweep, results, a, [](const infer::ClassMetrics& m) { return m.iou; }), cv::Scalar(180, 90, 20)},
-        {"recall", axis_means(sweep, results, a, [](const infer::ClassMetrics& m) { return m.recall; }), cv::Scalar(30, 30, 200)},
+        {"Dice", axis_means(sweep, results, a, [](const PointResult& p) { return p.person.dice; }), cv::Scalar(40, 150, 40)},
+        {"IoU", axis_means(sweep, results, a, [](const PointResult& p) { return p.person.iou; }), cv::Scalar(180, 90, 20)},
+        {"recall", axis_means(sweep, results, a, [](const PointResult& p) { return p.person.recall; }), cv::Scalar(30, 30, 200)},
+        {"oracle Dice",
+         axis_means(sweep, results, a,
+                    [](const PointResult& p) { return p.oracle_dice.value_or(std::numeric_limits<double>::quiet_NaN()); }),
+         cv::Scalar(140, 140, 140)},
     };
     const std::string file = file_stem(axis.label) + ".png";
     render::write_strip_png(out / file, render::metric_plot("person metrics against " + axis.label +

@@ -8,7 +8,9 @@ EA annotation of the same frame in a Dataset4d made by `radar4d generate` of the
 seed (DATASET4D_DIR/SEQUENCE/annotations/dense/<frame>/elevation_azimuth.npy, one-hot 2x128x128,
 channel 1 person). One confusion matrix over all predicted frames, then the paper's person
 metrics (tmva4d.md): precision = TP / (TP + FP), recall = TP / (TP + FN), IoU = TP / (TP + FP +
-FN), Dice = 2PR / (P + R + 1e-8), 0 for 0 / 0. Prints them as JSON with the frame count.
+FN), Dice = 2PR / (P + R + 1e-8), 0 for 0 / 0. Prints them as JSON with the frame count, and the
+EA view's resolution oracle on the same annotations (its NumPy peer,
+tests/infer/metrics/resolution_oracle_peer.py) as "resolution_oracle": {"threshold", "dice", "iou"}.
 """
 import json
 import os
@@ -19,6 +21,9 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "infer"))
 from read_png16 import read_gray  # noqa: E402  (the tests' independent PNG decoder)
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "infer", "metrics"))
+import resolution_oracle_peer as oracle  # noqa: E402
+
 
 def ratio(a, b):
     return float(a) / float(b) if b else 0.0
@@ -28,13 +33,16 @@ def main():
     run_dir, dataset, sequence = sys.argv[1:4]
     tp = fp = fn = 0
     frames = 0
+    oracle_counts = np.zeros((len(oracle.THRESHOLDS), 4), dtype=np.int64)
     for name in sorted(os.listdir(os.path.join(run_dir, "frames"))):
         mask_file = os.path.join(run_dir, "frames", name, "mask_pred.png")
         if not os.path.exists(mask_file):
             continue
         _, rows = read_gray(mask_file, depth=8)
         predicted = np.array(rows, dtype=np.uint8) > 0
-        truth = np.load(os.path.join(dataset, sequence, "annotations", "dense", name, "elevation_azimuth.npy"))[1] > 0.5
+        annotation = np.load(os.path.join(dataset, sequence, "annotations", "dense", name, "elevation_azimuth.npy"))
+        truth = annotation[1] > 0.5
+        oracle.add(oracle_counts, oracle.labels_of(annotation))
         if predicted.shape != truth.shape:
             sys.exit("check_run_metrics.py: %s is %s, the annotation %s" % (mask_file, predicted.shape, truth.shape))
         tp += int(np.sum(predicted & truth))
@@ -44,7 +52,8 @@ def main():
     precision, recall = ratio(tp, tp + fp), ratio(tp, tp + fn)
     dice = 2 * precision * recall / (precision + recall + 1e-8)
     print(json.dumps({"frames": frames, "person": {"precision": precision, "recall": recall,
-                                                   "iou": ratio(tp, tp + fp + fn), "dice": dice}}))
+                                                   "iou": ratio(tp, tp + fp + fn), "dice": dice},
+                      "resolution_oracle": oracle.best_of(oracle_counts)}))
 
 
 if __name__ == "__main__":

@@ -129,6 +129,13 @@ TEST_F(RunCommand, WritesFramesPredictionsMetricsAndStripAndScoresAsNumPyDoes) {
   for (const char* key : {"dice", "iou", "precision", "recall"}) {
     EXPECT_NEAR(metrics.at("person").at(key).get<double>(), expected.at("person").at(key).get<double>(), 1e-12) << key;
   }
+  // The resolution oracle on the same annotations, as its NumPy peer computes it.
+  const nlohmann::json& oracle = metrics.at("resolution_oracle");
+  const nlohmann::json& expected_oracle = expected.at("resolution_oracle");
+  EXPECT_EQ(oracle.at("threshold").get<double>(), expected_oracle.at("threshold").get<double>());
+  EXPECT_NEAR(oracle.at("person").at("dice").get<double>(), expected_oracle.at("dice").get<double>(), 1e-12);
+  EXPECT_NEAR(oracle.at("person").at("iou").get<double>(), expected_oracle.at("iou").get<double>(), 1e-12);
+  EXPECT_GT(oracle.at("person").at("dice").get<double>(), 0.5) << "a person standing in the open";
 
   // `radar4d infer` on the run's frames predicts the same masks.
   const fs::path inferred = tmp / "inferred";
@@ -266,10 +273,11 @@ TEST_F(RunCommand, ATwoPointSweepWritesAReportWithTwoRows) {
     EXPECT_TRUE(fs::is_regular_file(out / file)) << file;
   }
   const std::string markdown = read_text(out / "report.md");
-  const std::regex row(R"(\| (6|12) \| 1 \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \|)");
+  // frames, dice, iou, precision, recall, oracle dice
+  const std::regex row(R"(\| (6|12) \| 1 \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \|)");
   int rows = 0;
   for (std::sregex_iterator it(markdown.begin(), markdown.end(), row), end; it != end; ++it, ++rows) {
-    for (int g = 2; g <= 5; ++g) {
+    for (int g = 2; g <= 6; ++g) {
       const double value = std::stod((*it)[g].str());
       EXPECT_GE(value, 0.0) << (*it)[0];
       EXPECT_LE(value, 1.0) << (*it)[0];
@@ -282,6 +290,10 @@ TEST_F(RunCommand, ATwoPointSweepWritesAReportWithTwoRows) {
     const nlohmann::json own = read_json(out / point.at("folder").get<std::string>() / "metrics.json");
     EXPECT_EQ(point.at("person"), own.at("person"));
     EXPECT_EQ(point.at("frames"), own.at("frames"));
+    // The person stands in the open: the oracle finds most of it.
+    EXPECT_EQ(point.at("oracle_dice"), own.at("resolution_oracle").at("person").at("dice"));
+    EXPECT_GT(point.at("oracle_dice").get<double>(), 0.5) << own.dump();
+    EXPECT_LE(point.at("oracle_dice").get<double>(), 1.0);
   }
   EXPECT_EQ(report.at("points")[0].at("values").at("distance_m"), "6");
   EXPECT_THAT(read_text(out / "report.html"), HasSubstr("<table>"));
