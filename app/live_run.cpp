@@ -242,6 +242,7 @@ LiveResult run_live_scenario(const LiveRequest& live) {
   std::vector<Clock::time_point> perceived_at;
   infer::ConfusionMatrix matrix(2);
   infer::ResolutionOracle oracle;
+  std::vector<int> person_points;
   cv::Mat3b last_strip;
   int last_shown = -1;
   const Clock::time_point start = Clock::now();
@@ -299,6 +300,7 @@ LiveResult run_live_scenario(const LiveRequest& live) {
         if (frame.predicted) {
           matrix.add(frame.truth_mask, *frame.predicted);
           oracle.add(frame.truth_mask);
+          person_points.push_back(person_point_count(frame.points));
           result.predicted_frames.push_back(frame.index);
           std::vector<std::uint8_t> png(frame.predicted->size());
           std::transform(frame.predicted->begin(), frame.predicted->end(), png.begin(),
@@ -378,6 +380,7 @@ LiveResult run_live_scenario(const LiveRequest& live) {
   result.person = matrix.metrics(1);
   result.metrics = infer::metrics_json(matrix, result.predicted_frames.size());
   result.metrics["resolution_oracle"] = infer::to_json(oracle.best());
+  result.metrics["person_points_per_frame"] = person_points_json(person_points);
   result.metrics["scene"] = request.scene.string();
   result.metrics["checkpoint"] = request.checkpoint.string();
   result.metrics["variant"] = result.model.variant;

@@ -16,6 +16,7 @@
 #include "core/frame_naming.hpp"
 #include "infer/dataset/dataset4d.hpp"
 #include "infer/io/png_codec.hpp"
+#include "infer/io/radar_pcd.hpp"
 #include "infer/metrics/resolution_oracle.hpp"
 #include "render/frame_folder.hpp"
 #include "render/layouts.hpp"
@@ -67,6 +68,18 @@ void prepare_run_folder(const fs::path& out) {
     throw UsageError("--out " + out.string() + " is not empty and not the output of an earlier radar4d run or simulate");
   }
   for (const char* stale : {"frames", "strip.png", "metrics.json", "live.json", "masks"}) fs::remove_all(out / stale, ec);
+}
+
+int person_point_count(const std::vector<RadarPoint>& points) {
+  return static_cast<int>(std::count_if(points.begin(), points.end(), [](const RadarPoint& p) {
+    return p.label == static_cast<std::uint16_t>(PointLabel::kPerson);
+  }));
+}
+
+nlohmann::json person_points_json(std::vector<int> counts) {
+  if (counts.empty()) return {{"median", 0}, {"min", 0}, {"max", 0}};
+  std::sort(counts.begin(), counts.end());
+  return {{"median", counts[(counts.size() - 1) / 2]}, {"min", counts.front()}, {"max", counts.back()}};
 }
 
 infer::CheckpointSummary check_scenario_checkpoint(const fs::path& checkpoint, std::optional<int> frames) {
@@ -123,6 +136,7 @@ ScenarioResult run_scenario(const ScenarioRequest& request) {
   if (!dataset.frames.count(sequence)) throw std::runtime_error("inference wrote sequence " + sequence + ", not in the projection");
   infer::ConfusionMatrix matrix(2);
   infer::ResolutionOracle oracle;
+  std::vector<int> person_points;
   std::vector<int>& predicted = result.predicted_frames;
   const std::vector<std::string>& names = dataset.frames.at(sequence);
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -136,6 +150,7 @@ ScenarioResult run_scenario(const ScenarioRequest& request) {
     const std::vector<std::uint8_t> truth = infer::read_mask(dataset, sequence, names[i]);
     matrix.add(truth, prediction);
     oracle.add(truth);
+    person_points.push_back(person_point_count(infer::read_radar_pcd(folder / "radar.pcd")));
     fs::rename(mask_file, folder / "mask_pred.png");
     fs::rename(sequence_predictions / (names[i] + ".probs.npy"), folder / "probs.npy");
     predicted.push_back(frame);
@@ -146,6 +161,7 @@ ScenarioResult run_scenario(const ScenarioRequest& request) {
   nlohmann::json& metrics = result.metrics;
   metrics = infer::metrics_json(matrix, predicted.size());
   metrics["resolution_oracle"] = infer::to_json(oracle.best());
+  metrics["person_points_per_frame"] = person_points_json(person_points);
   metrics["scene"] = request.scene.string();
   metrics["checkpoint"] = checkpoint.string();
   metrics["variant"] = result.model.variant;

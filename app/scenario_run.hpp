@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "app/simulation_bag.hpp"
+#include "core/radar_point.hpp"
 #include "infer/metrics/segmentation_metrics.hpp"
 #include "infer/model/network_module.hpp"
 
@@ -52,6 +53,12 @@ infer::CheckpointSummary check_scenario_checkpoint(const std::filesystem::path& 
 // OUT may be new, empty, or an earlier simulate/run output (it has scene.yaml), whose frames and
 // results are replaced; anything else is refused (UsageError) rather than mixed into.
 void prepare_run_folder(const std::filesystem::path& out);
+
+// The radar points labelled person in a frame, and metrics.json's "person_points_per_frame" over
+// the scored frames: {"median", "min", "max"} (the lower middle for an even count). Beside the
+// metrics they tell a model that misses a person from a radar that returns one point of it.
+int person_point_count(const std::vector<RadarPoint>& points);
+nlohmann::json person_points_json(std::vector<int> counts);
 
 // InputError / UsageError for a bad scene, checkpoint or output folder, before anything is written.
 ScenarioResult run_scenario(const ScenarioRequest& request);

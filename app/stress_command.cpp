@@ -1,8 +1,8 @@
 // radar4d stress SWEEP --checkpoint CKPT --out DIR: every point of a sweep (sim/scene/sweep_file.hpp)
 // run as `radar4d run` runs a scene (app/scenario_run.hpp) into DIR/points/<NN>/, then the
 // report: DIR/report.json, report.md and report.html with the table (person Dice, IoU,
-// precision and recall per point, and the Dice of the EA view's resolution oracle on the same
-// frames: infer/metrics/resolution_oracle.hpp), per axis a PNG plot of those Dices, IoU and recall
+// precision and recall per point, the Dice of the EA view's resolution oracle on the same frames
+// (infer/metrics/resolution_oracle.hpp) and the median count of radar points on people), per axis a PNG plot of those Dices, IoU and recall
 // against the swept value (the mean over the other axes' values in a grid), and the strips of the worst
 // points (lowest person Dice) as DIR/worst-<k>.png. On a cluster each job-array task runs one
 // point (--point K) and a last job writes the report from the points' files (--report).
@@ -63,6 +63,7 @@ struct PointResult {
   std::size_t frames = 0;
   infer::ClassMetrics person;
   std::optional<double> oracle_dice;  // the resolution oracle's (absent from runs before it)
+  std::optional<int> person_points;   // the median per scored frame (absent from runs before it)
   fs::path folder;
   std::optional<LivePointFigures> live;
 };
@@ -147,9 +148,10 @@ Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& resu
     html << "<th>" << html_escape(axis.label) << "</th>";
   }
   const bool live = !results.empty() && results.front().live;
-  md << " frames | dice | iou | precision | recall | oracle dice |" << (live ? " achieved Hz | p95 latency ms |" : "") << "\n"
-     << rule << " --- | --- | --- | --- | --- | --- |" << (live ? " --- | --- |" : "") << "\n";
-  html << "<th>frames</th><th>dice</th><th>iou</th><th>precision</th><th>recall</th><th>oracle dice</th>"
+  md << " frames | dice | iou | precision | recall | oracle dice | person points |"
+     << (live ? " achieved Hz | p95 latency ms |" : "") << "\n"
+     << rule << " --- | --- | --- | --- | --- | --- | --- |" << (live ? " --- | --- |" : "") << "\n";
+  html << "<th>frames</th><th>dice</th><th>iou</th><th>precision</th><th>recall</th><th>oracle dice</th><th>person points</th>"
        << (live ? "<th>achieved Hz</th><th>p95 latency ms</th>" : "") << "</tr>\n";
   r.json["sweep"] = sweep.file.string();
   r.json["base"] = sweep.base.string();
@@ -165,10 +167,11 @@ Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& resu
       entry["values"][sweep.axes[a].label] = p.shown[a];
     }
     const std::string oracle = p.oracle_dice ? fixed4(*p.oracle_dice) : std::string("n/a");
+    const std::string points = p.person_points ? std::to_string(*p.person_points) : std::string("n/a");
     md << " " << p.frames << " | " << fixed4(p.person.dice) << " | " << fixed4(p.person.iou) << " | "
-       << fixed4(p.person.precision) << " | " << fixed4(p.person.recall) << " | " << oracle << " |";
+       << fixed4(p.person.precision) << " | " << fixed4(p.person.recall) << " | " << oracle << " | " << points << " |";
     html << "<td>" << p.frames << "</td><td>" << fixed4(p.person.dice) << "</td><td>" << fixed4(p.person.iou) << "</td><td>"
-         << fixed4(p.person.precision) << "</td><td>" << fixed4(p.person.recall) << "</td><td>" << oracle << "</td>";
+         << fixed4(p.person.precision) << "</td><td>" << fixed4(p.person.recall) << "</td><td>" << oracle << "</td><td>" << points << "</td>";
     if (p.live) {
       char figures[64];
       std::snprintf(figures, sizeof figures, "%.2f | %.1f", p.live->achieved_hz, p.live->end_to_end_p95_ms);
@@ -182,6 +185,7 @@ Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& resu
     entry["frames"] = p.frames;
     entry["person"] = infer::to_json(p.person);
     if (p.oracle_dice) entry["oracle_dice"] = *p.oracle_dice;
+    if (p.person_points) entry["person_points_median"] = *p.person_points;
     entry["folder"] = fs::relative(p.folder, out).string();
     r.json["points"].push_back(entry);
   }
@@ -285,6 +289,9 @@ int run_stress(const StressOptions& options) {
       result.person.recall = person.at("recall").get<double>();
       if (metrics.contains("resolution_oracle")) {
         result.oracle_dice = metrics.at("resolution_oracle").at("person").at("dice").get<double>();
+      }
+      if (metrics.contains("person_points_per_frame")) {
+        result.person_points = metrics.at("person_points_per_frame").at("median").get<int>();
       }
       if (fs::is_regular_file(result.folder / "live.json", ec)) {
         const nlohmann::json live = nlohmann::json::parse(read_text_file(result.folder / "live.json"));

@@ -10,7 +10,9 @@ channel 1 person). One confusion matrix over all predicted frames, then the pape
 metrics (tmva4d.md): precision = TP / (TP + FP), recall = TP / (TP + FN), IoU = TP / (TP + FP +
 FN), Dice = 2PR / (P + R + 1e-8), 0 for 0 / 0. Prints them as JSON with the frame count, and the
 EA view's resolution oracle on the same annotations (its NumPy peer,
-tests/infer/metrics/resolution_oracle_peer.py) as "resolution_oracle": {"threshold", "dice", "iou"}.
+tests/infer/metrics/resolution_oracle_peer.py) as "resolution_oracle": {"threshold", "dice", "iou"},
+and the radar points labelled person (1) in each predicted frame's radar.pcd (binary PCD read
+here with NumPy) as "person_points_per_frame": {"median" (the lower middle), "min", "max"}.
 """
 import json
 import os
@@ -29,11 +31,23 @@ def ratio(a, b):
     return float(a) / float(b) if b else 0.0
 
 
+def person_points(pcd_file):
+    data = open(pcd_file, "rb").read()
+    start = data.index(b"DATA binary\n") + len(b"DATA binary\n")
+    header = dict(line.split(" ", 1) for line in data[:start].decode().splitlines() if not line.startswith("#"))
+    fields, sizes, types = header["FIELDS"].split(), header["SIZE"].split(), header["TYPE"].split()
+    kinds = {"F": "f", "U": "u", "I": "i"}
+    dtype = np.dtype([(f, "<" + kinds[t] + s) for f, s, t in zip(fields, sizes, types)])
+    points = np.frombuffer(data[start:start + dtype.itemsize * int(header["POINTS"])], dtype=dtype)
+    return int(np.sum(points["label"] == 1))
+
+
 def main():
     run_dir, dataset, sequence = sys.argv[1:4]
     tp = fp = fn = 0
     frames = 0
     oracle_counts = np.zeros((len(oracle.THRESHOLDS), 4), dtype=np.int64)
+    points = []
     for name in sorted(os.listdir(os.path.join(run_dir, "frames"))):
         mask_file = os.path.join(run_dir, "frames", name, "mask_pred.png")
         if not os.path.exists(mask_file):
@@ -43,6 +57,7 @@ def main():
         annotation = np.load(os.path.join(dataset, sequence, "annotations", "dense", name, "elevation_azimuth.npy"))
         truth = annotation[1] > 0.5
         oracle.add(oracle_counts, oracle.labels_of(annotation))
+        points.append(person_points(os.path.join(run_dir, "frames", name, "radar.pcd")))
         if predicted.shape != truth.shape:
             sys.exit("check_run_metrics.py: %s is %s, the annotation %s" % (mask_file, predicted.shape, truth.shape))
         tp += int(np.sum(predicted & truth))
@@ -53,7 +68,9 @@ def main():
     dice = 2 * precision * recall / (precision + recall + 1e-8)
     print(json.dumps({"frames": frames, "person": {"precision": precision, "recall": recall,
                                                    "iou": ratio(tp, tp + fp + fn), "dice": dice},
-                      "resolution_oracle": oracle.best_of(oracle_counts)}))
+                      "resolution_oracle": oracle.best_of(oracle_counts),
+                      "person_points_per_frame": {"median": sorted(points)[(len(points) - 1) // 2],
+                                                  "min": min(points), "max": max(points)}}))
 
 
 if __name__ == "__main__":

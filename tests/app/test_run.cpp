@@ -136,6 +136,9 @@ TEST_F(RunCommand, WritesFramesPredictionsMetricsAndStripAndScoresAsNumPyDoes) {
   EXPECT_NEAR(oracle.at("person").at("dice").get<double>(), expected_oracle.at("dice").get<double>(), 1e-12);
   EXPECT_NEAR(oracle.at("person").at("iou").get<double>(), expected_oracle.at("iou").get<double>(), 1e-12);
   EXPECT_GT(oracle.at("person").at("dice").get<double>(), 0.5) << "a person standing in the open";
+  // The person's radar points, as NumPy counts them in the frames' PCD files.
+  EXPECT_EQ(metrics.at("person_points_per_frame"), expected.at("person_points_per_frame"));
+  EXPECT_GT(expected.at("person_points_per_frame").at("min").get<int>(), 0);
 
   // `radar4d infer` on the run's frames predicts the same masks.
   const fs::path inferred = tmp / "inferred";
@@ -218,6 +221,8 @@ TEST_F(RunCommand, LiveRunPredictsWhatRunPredictsAndReportsEachStage) {
   EXPECT_EQ(metrics.at("frames"), 4);
   EXPECT_EQ(metrics.at("person"), expected.at("person"));
   EXPECT_EQ(metrics.at("background"), expected.at("background"));
+  EXPECT_EQ(metrics.at("resolution_oracle"), expected.at("resolution_oracle"));
+  EXPECT_EQ(metrics.at("person_points_per_frame"), expected.at("person_points_per_frame"));
 
   const nlohmann::json report = read_json(out / "live.json");
   EXPECT_EQ(report.at("frames"), 6);
@@ -294,7 +299,11 @@ TEST_F(RunCommand, ATwoPointSweepWritesAReportWithTwoRows) {
     EXPECT_EQ(point.at("oracle_dice"), own.at("resolution_oracle").at("person").at("dice"));
     EXPECT_GT(point.at("oracle_dice").get<double>(), 0.5) << own.dump();
     EXPECT_LE(point.at("oracle_dice").get<double>(), 1.0);
+    EXPECT_EQ(point.at("person_points_median"), own.at("person_points_per_frame").at("median"));
   }
+  // Twice as far, fewer radar points on the person (the radar equation and the beam spread).
+  EXPECT_GT(report.at("points")[0].at("person_points_median").get<int>(),
+            report.at("points")[1].at("person_points_median").get<int>());
   EXPECT_EQ(report.at("points")[0].at("values").at("distance_m"), "6");
   EXPECT_THAT(read_text(out / "report.html"), HasSubstr("<table>"));
 }
