@@ -2,10 +2,11 @@
 // run as `radar4d run` runs a scene (app/scenario_run.hpp) into DIR/points/<NN>/, then the
 // report: DIR/report.json, report.md and report.html with the table (person Dice, IoU,
 // precision and recall per point, the Dice of the EA view's resolution oracle on the same frames
-// (infer/metrics/resolution_oracle.hpp) and the median count of radar points on people), per axis a PNG plot of those Dices, IoU and recall
-// against the swept value (the mean over the other axes' values in a grid), and the strips of the worst
-// points (lowest person Dice) as DIR/worst-<k>.png. On a cluster each job-array task runs one
-// point (--point K) and a last job writes the report from the points' files (--report).
+// (infer/metrics/resolution_oracle.hpp) and the median count of radar points on people), per
+// axis a PNG plot of the two Dices, IoU and recall against the swept value (the mean over the
+// other axes' values in a grid), and the strips of the worst points (lowest person Dice) as
+// DIR/worst-<k>.png. On a cluster each job-array task runs one point (--point K) and a last job
+// writes the report from the points' files (--report).
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -171,7 +172,8 @@ Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& resu
     md << " " << p.frames << " | " << fixed4(p.person.dice) << " | " << fixed4(p.person.iou) << " | "
        << fixed4(p.person.precision) << " | " << fixed4(p.person.recall) << " | " << oracle << " | " << points << " |";
     html << "<td>" << p.frames << "</td><td>" << fixed4(p.person.dice) << "</td><td>" << fixed4(p.person.iou) << "</td><td>"
-         << fixed4(p.person.precision) << "</td><td>" << fixed4(p.person.recall) << "</td><td>" << oracle << "</td><td>" << points << "</td>";
+         << fixed4(p.person.precision) << "</td><td>" << fixed4(p.person.recall) << "</td><td>" << oracle << "</td><td>"
+         << points << "</td>";
     if (p.live) {
       char figures[64];
       std::snprintf(figures, sizeof figures, "%.2f | %.1f", p.live->achieved_hz, p.live->end_to_end_p95_ms);
