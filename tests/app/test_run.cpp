@@ -346,6 +346,19 @@ TEST_F(RunCommand, PointsRunOneByOneThenReportedEqualTheWholeSweep) {
   };
   EXPECT_EQ(table(read_text(tasks / "report.md")), table(read_text(tmp / "whole" / "report.md")));
   EXPECT_TRUE(fs::is_regular_file(tasks / "worst-2.png"));
+
+  // A point run before the resolution oracle and the point counts existed reports them as n/a.
+  const fs::path first_metrics = tasks / parts.at("points")[0].at("folder").get<std::string>() / "metrics.json";
+  nlohmann::json older = read_json(first_metrics);
+  older.erase("resolution_oracle");
+  older.erase("person_points_per_frame");
+  write_text(first_metrics, older.dump(2));
+  const CommandResult old_report = run_radar4d(stress + quote(tasks) + " --report", 300);
+  ASSERT_EQ(old_report.exit_code, 0) << old_report.err;
+  EXPECT_THAT(read_text(tasks / "report.md"), HasSubstr(" | n/a | n/a |"));
+  const nlohmann::json old_points = read_json(tasks / "report.json").at("points");
+  EXPECT_FALSE(old_points[0].contains("oracle_dice"));
+  EXPECT_TRUE(old_points[1].contains("oracle_dice"));
 }
 
 TEST_F(RunCommand, BadSweepsAreExitCode2NamingTheFileAndLineBeforeAnythingRuns) {
