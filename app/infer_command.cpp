@@ -101,6 +101,7 @@ Command add_infer_command(CLI::App& app) {
   cmd->add_option("--layout", options->layout, "PCD layout of recorded input: auto, radar4d, sensrad or projected")
       ->capture_default_str();
   cmd->add_option("--batch", r.batch_size, "Samples per batch")->capture_default_str();
+  add_threshold_option(*cmd, r.person_threshold, r.argmax_only);
   add_run_options(*cmd, r.run);
   return [options]() { return run_infer(*options); };
 }

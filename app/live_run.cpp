@@ -89,7 +89,7 @@ struct LiveFrame {
   Clock::time_point due;
   std::vector<RadarPoint> points;
   std::vector<std::uint8_t> truth_mask;  // 128 × 128, 1 = person
-  std::optional<std::vector<std::uint8_t>> predicted;
+  std::optional<infer::FramePrediction> predicted;
   double simulation_ms = 0, projection_ms = 0, inference_ms = 0;
 };
 using FramePtr = std::unique_ptr<LiveFrame>;
@@ -240,9 +240,7 @@ LiveResult run_live_scenario(const LiveRequest& live) {
   std::vector<double> simulation_ms, projection_ms, inference_ms, perception_ms;
   std::vector<double> images_ms, rendering_ms, display_ms;
   std::vector<Clock::time_point> perceived_at;
-  infer::ConfusionMatrix matrix(2);
-  infer::ResolutionOracle oracle;
-  std::vector<int> person_points;
+  RunScore score(predictor->person_threshold());
   cv::Mat3b last_strip;
   int last_shown = -1;
   const Clock::time_point start = Clock::now();
@@ -297,18 +295,19 @@ LiveResult run_live_scenario(const LiveRequest& live) {
         inference_ms.push_back(frame.inference_ms);
         perception_ms.push_back(milliseconds(frame.due, done));
         perceived_at.push_back(done);
+        std::optional<std::vector<std::uint8_t>> shown_mask;
         if (frame.predicted) {
-          matrix.add(frame.truth_mask, *frame.predicted);
-          oracle.add(frame.truth_mask);
-          person_points.push_back(person_point_count(frame.points));
+          const std::vector<std::uint8_t>& mask = frame.predicted->mask;
+          score.add(frame.truth_mask, frame.predicted->argmax_mask, mask, person_point_count(frame.points));
           result.predicted_frames.push_back(frame.index);
-          std::vector<std::uint8_t> png(frame.predicted->size());
-          std::transform(frame.predicted->begin(), frame.predicted->end(), png.begin(),
+          std::vector<std::uint8_t> png(mask.size());
+          std::transform(mask.begin(), mask.end(), png.begin(),
                          [](std::uint8_t v) { return static_cast<std::uint8_t>(v ? 255 : 0); });
           infer::write_gray8_png(out / "masks" / (frame_folder_name(frame.index) + ".png"), infer::kMaskSize,
                                  infer::kMaskSize, png);
+          shown_mask = std::move(frame.predicted->mask);
         }
-        latest.publish({frame.index, frame.due, std::move(frame.predicted)});
+        latest.publish({frame.index, frame.due, std::move(shown_mask)});
       }
       latest.finish();
     } catch (...) {
@@ -377,10 +376,10 @@ LiveResult run_live_scenario(const LiveRequest& live) {
                    latency_of("images", images_ms),         latency_of("rendering", rendering_ms),
                    latency_of("display", display_ms)};
 
-  result.person = matrix.metrics(1);
-  result.metrics = infer::metrics_json(matrix, result.predicted_frames.size());
-  result.metrics["resolution_oracle"] = infer::to_json(oracle.best());
-  result.metrics["person_points_per_frame"] = person_points_json(person_points);
+  result.person = score.person();
+  result.person_threshold = predictor->person_threshold();
+  result.decision = score.decision();
+  result.metrics = score.metrics_json();
   result.metrics["scene"] = request.scene.string();
   result.metrics["checkpoint"] = request.checkpoint.string();
   result.metrics["variant"] = result.model.variant;

@@ -39,7 +39,9 @@ struct StageLatency {
 
 struct LiveResult {
   infer::CheckpointSummary model;
-  infer::ClassMetrics person;
+  infer::ClassMetrics person;                   // argmax, the paper's rule
+  std::optional<double> person_threshold;       // the checkpoint's
+  std::optional<infer::ClassMetrics> decision;  // with it: of the masks written
   std::vector<int> predicted_frames;
   nlohmann::json metrics;  // OUT/metrics.json
   nlohmann::json live;     // OUT/live.json

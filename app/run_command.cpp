@@ -33,8 +33,16 @@ struct MainJobOptions {
   RosbagCommandLine rosbag;
 };
 
-// The line under the person metrics: metrics.json's resolution_oracle, the yardstick they read against.
-void print_resolution_oracle(const nlohmann::json& metrics) {
+// The person metrics: the paper's (argmax), those of the masks written when the checkpoint has a
+// person threshold, then metrics.json's resolution_oracle, the yardstick they read against.
+void print_person_metrics(const infer::ClassMetrics& person, std::optional<double> person_threshold,
+                          const std::optional<infer::ClassMetrics>& decision, const nlohmann::json& metrics) {
+  std::printf("person dice %.4f  iou %.4f  precision %.4f  recall %.4f  (argmax, the paper's rule)\n", person.dice,
+              person.iou, person.precision, person.recall);
+  if (person_threshold && decision) {
+    std::printf("person dice %.4f  iou %.4f  precision %.4f  recall %.4f  (the model's threshold %.2f: the masks written)\n",
+                decision->dice, decision->iou, decision->precision, decision->recall, *person_threshold);
+  }
   const nlohmann::json& oracle = metrics.at("resolution_oracle").at("person");
   std::printf("resolution oracle dice %.4f  iou %.4f  (what the EA view's 28 x 44 cells allow a perfect detector)\n",
               oracle.at("dice").get<double>(), oracle.at("iou").get<double>());
@@ -42,16 +50,13 @@ void print_resolution_oracle(const nlohmann::json& metrics) {
 
 int run_live(const ScenarioRequest& request, std::optional<double> rate_hz) {
   const LiveResult result = run_live_scenario({request, rate_hz});
-  const infer::ClassMetrics& person = result.person;
   char pace[64] = "unpaced";
   if (result.target_hz > 0) std::snprintf(pace, sizeof pace, "paced at %g Hz", result.target_hz);
   std::printf("%s on %s, live: %d frames, %.2f Hz achieved (%s), %d late\n", result.model.variant.c_str(),
               request.scene.filename().string().c_str(), result.frames, result.achieved_hz, pace, result.late_frames);
   std::printf("%s", latency_table(result).c_str());
   std::printf("viewer: %d of %d frames shown, %.2f Hz\n", result.shown_frames, result.frames, result.shown_hz);
-  std::printf("person dice %.4f  iou %.4f  precision %.4f  recall %.4f\n", person.dice, person.iou, person.precision,
-              person.recall);
-  print_resolution_oracle(result.metrics);
+  print_person_metrics(result.person, result.person_threshold, result.decision, result.metrics);
   std::printf("wrote %s, %s and %s\n", (request.out / "strip.png").string().c_str(),
               (request.out / "metrics.json").string().c_str(), (request.out / "live.json").string().c_str());
   std::fflush(stdout);
@@ -72,15 +77,12 @@ int run_main_job(const MainJobOptions& options) {
   if (options.live_rate_hz) throw UsageError("--live-rate needs --live");
   const ScenarioResult result = run_scenario(request);
 
-  const infer::ClassMetrics& person = result.person;
   spdlog::info("run: simulate {:.1f} s, project {:.1f} s, infer {:.1f} s ({:.1f} ms per frame in the network), render {:.1f} s",
                result.simulate_s, result.project_s, result.infer_s, result.network_ms_per_frame, result.render_s);
   std::printf("%s on %s: %zu frames predicted (%d-%d)\n", result.model.variant.c_str(),
               request.scene.filename().string().c_str(), result.predicted_frames.size(), result.predicted_frames.front(),
               result.predicted_frames.back());
-  std::printf("person dice %.4f  iou %.4f  precision %.4f  recall %.4f\n", person.dice, person.iou, person.precision,
-              person.recall);
-  print_resolution_oracle(result.metrics);
+  print_person_metrics(result.person, result.person_threshold, result.decision, result.metrics);
   std::printf("wrote %s and %s\n", (request.out / "strip.png").string().c_str(), (request.out / "metrics.json").string().c_str());
   std::fflush(stdout);
   return 0;

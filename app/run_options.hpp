@@ -15,6 +15,11 @@ namespace radar4d::app {
 // Adds --threads and --device to `command`, parsed into `run`.
 void add_run_options(CLI::App& command, infer::RunOptions& run);
 
+// Adds --threshold T|argmax to `command`: the person decision threshold to use instead of the
+// checkpoint's (infer/model/checkpoint.hpp), or argmax to ignore it. Parsed into `threshold`
+// and `argmax_only` (a number outside (0, 1) is refused when parsing).
+void add_threshold_option(CLI::App& command, std::optional<double>& threshold, bool& argmax_only);
+
 // Connects run.progress to a progress bar of `what` counting `unit` (made at the first report,
 // when the total is known) and run.notice to warnings, for as long as it lives; finish() ends
 // the bar. Not copyable: the callbacks point at it.

@@ -15,8 +15,10 @@
 #include "core/error.hpp"
 #include "core/frame_naming.hpp"
 #include "infer/dataset/dataset4d.hpp"
+#include "infer/dataset/npy.hpp"
 #include "infer/io/png_codec.hpp"
 #include "infer/io/radar_pcd.hpp"
+#include "infer/metrics/decision_threshold.hpp"
 #include "infer/metrics/resolution_oracle.hpp"
 #include "render/frame_folder.hpp"
 #include "render/layouts.hpp"
@@ -82,6 +84,36 @@ nlohmann::json person_points_json(std::vector<int> counts) {
   return {{"median", counts[(counts.size() - 1) / 2]}, {"min", counts.front()}, {"max", counts.back()}};
 }
 
+void RunScore::add(std::span<const std::uint8_t> truth, std::span<const std::uint8_t> argmax_mask,
+                   std::span<const std::uint8_t> decision_mask, int person_points) {
+  argmax_.add(truth, argmax_mask);
+  if (person_threshold_) decided_.add(truth, decision_mask);
+  oracle_.add(truth);
+  person_points_.push_back(person_points);
+}
+
+std::optional<infer::ClassMetrics> RunScore::decision() const {
+  if (!person_threshold_) return std::nullopt;
+  return decided_.metrics(1);
+}
+
+nlohmann::json RunScore::metrics_json() const {
+  nlohmann::json metrics = infer::metrics_json(argmax_, frames());
+  if (person_threshold_) {
+    nlohmann::json decision = infer::metrics_json(decided_, frames());
+    decision.erase("frames");
+    decision["person_threshold"] = *person_threshold_;
+    metrics["decision"] = decision;
+  }
+  metrics["resolution_oracle"] = infer::to_json(oracle_.best());
+  metrics["person_points_per_frame"] = person_points_json(person_points_);
+  return metrics;
+}
+
+std::optional<double> person_threshold_of(const infer::CheckpointSummary& model) {
+  return infer::person_threshold_of(model.meta, "checkpoint");
+}
+
 infer::CheckpointSummary check_scenario_checkpoint(const fs::path& checkpoint, std::optional<int> frames) {
   infer::CheckpointSummary model = infer::network_module().describe_checkpoint(checkpoint);
   if (frames && *frames < model.frames) {
@@ -134,34 +166,37 @@ ScenarioResult run_scenario(const ScenarioRequest& request) {
   const fs::path sequence_predictions = prediction_folder(predictions.folder());
   const std::string sequence = sequence_predictions.filename().string();
   if (!dataset.frames.count(sequence)) throw std::runtime_error("inference wrote sequence " + sequence + ", not in the projection");
-  infer::ConfusionMatrix matrix(2);
-  infer::ResolutionOracle oracle;
-  std::vector<int> person_points;
+  result.person_threshold = person_threshold_of(result.model);
+  RunScore score(result.person_threshold);
   std::vector<int>& predicted = result.predicted_frames;
   const std::vector<std::string>& names = dataset.frames.at(sequence);
+  const std::size_t pixels = static_cast<std::size_t>(infer::kMaskSize) * infer::kMaskSize;
   for (std::size_t i = 0; i < names.size(); ++i) {
     const fs::path mask_file = sequence_predictions / (names[i] + ".mask.png");
     if (!fs::exists(mask_file)) continue;  // one of the first T − 1 frames
     const int frame = static_cast<int>(i);  // the projection numbers the simulated frames in order
     const fs::path folder = out / "frames" / frame_folder_name(frame);
     const infer::Gray8Pixels mask = infer::read_gray8_png(mask_file, "predicted mask");
-    std::vector<std::uint8_t> prediction(mask.samples.size());
-    std::transform(mask.samples.begin(), mask.samples.end(), prediction.begin(), [](std::uint8_t v) { return v > 0 ? 1 : 0; });
+    std::vector<std::uint8_t> decided(mask.samples.size());
+    std::transform(mask.samples.begin(), mask.samples.end(), decided.begin(), [](std::uint8_t v) { return v > 0 ? 1 : 0; });
+    // The argmax masks from the probabilities infer wrote, by its rule (person > background).
+    const fs::path probabilities_file = sequence_predictions / (names[i] + ".probs.npy");
+    const std::vector<float> probabilities = infer::read_npy_f4(probabilities_file).values;
+    if (probabilities.size() != 2 * pixels) throw std::runtime_error(probabilities_file.string() + ": not 2 x 128 x 128 probabilities");
+    std::vector<std::uint8_t> argmax(pixels);
+    for (std::size_t p = 0; p < pixels; ++p) argmax[p] = probabilities[pixels + p] > probabilities[p] ? 1 : 0;
     const std::vector<std::uint8_t> truth = infer::read_mask(dataset, sequence, names[i]);
-    matrix.add(truth, prediction);
-    oracle.add(truth);
-    person_points.push_back(person_point_count(infer::read_radar_pcd(folder / "radar.pcd")));
+    score.add(truth, argmax, decided, person_point_count(infer::read_radar_pcd(folder / "radar.pcd")));
     fs::rename(mask_file, folder / "mask_pred.png");
-    fs::rename(sequence_predictions / (names[i] + ".probs.npy"), folder / "probs.npy");
+    fs::rename(probabilities_file, folder / "probs.npy");
     predicted.push_back(frame);
   }
   if (predicted.empty()) throw std::runtime_error("no frame got a prediction");
 
-  result.person = matrix.metrics(1);
+  result.person = score.person();
+  result.decision = score.decision();
   nlohmann::json& metrics = result.metrics;
-  metrics = infer::metrics_json(matrix, predicted.size());
-  metrics["resolution_oracle"] = infer::to_json(oracle.best());
-  metrics["person_points_per_frame"] = person_points_json(person_points);
+  metrics = score.metrics_json();
   metrics["scene"] = request.scene.string();
   metrics["checkpoint"] = checkpoint.string();
   metrics["variant"] = result.model.variant;

@@ -16,11 +16,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "app/simulation_bag.hpp"
 #include "core/radar_point.hpp"
+#include "infer/metrics/resolution_oracle.hpp"
 #include "infer/metrics/segmentation_metrics.hpp"
 #include "infer/model/network_module.hpp"
 
@@ -40,7 +42,9 @@ struct ScenarioRequest {
 
 struct ScenarioResult {
   infer::CheckpointSummary model;
-  infer::ClassMetrics person;
+  infer::ClassMetrics person;                   // argmax, the paper's rule
+  std::optional<double> person_threshold;       // the checkpoint's
+  std::optional<infer::ClassMetrics> decision;  // with it: of the masks written (mask_pred.png)
   std::vector<int> predicted_frames;
   nlohmann::json metrics;  // what OUT/metrics.json holds
   double simulate_s = 0, project_s = 0, infer_s = 0, render_s = 0;
@@ -59,6 +63,33 @@ void prepare_run_folder(const std::filesystem::path& out);
 // metrics they tell a model that misses a person from a radar that returns one point of it.
 int person_point_count(const std::vector<RadarPoint>& points);
 nlohmann::json person_points_json(std::vector<int> counts);
+
+// The scoring of a run's predicted frames (run and live alike): the argmax masks' confusion
+// matrix (metrics.json's "person", the paper's rule), with a person threshold the decision
+// masks' (what mask_pred.png holds: metrics.json's "decision"), the resolution oracle and the
+// person points per frame.
+class RunScore {
+ public:
+  explicit RunScore(std::optional<double> person_threshold) : person_threshold_(person_threshold) {}
+  void add(std::span<const std::uint8_t> truth, std::span<const std::uint8_t> argmax_mask,
+           std::span<const std::uint8_t> decision_mask, int person_points);
+  // metrics.json's scores: {"person", "background", "frames", ["decision": {"person_threshold",
+  // "person", "background"}], "resolution_oracle", "person_points_per_frame"}.
+  nlohmann::json metrics_json() const;
+  infer::ClassMetrics person() const { return argmax_.metrics(1); }
+  std::optional<infer::ClassMetrics> decision() const;
+  std::size_t frames() const { return person_points_.size(); }
+
+ private:
+  std::optional<double> person_threshold_;
+  infer::ConfusionMatrix argmax_{2};
+  infer::ConfusionMatrix decided_{2};
+  infer::ResolutionOracle oracle_;
+  std::vector<int> person_points_;
+};
+
+// The checkpoint's person threshold (its metadata's "decision"), as describe_checkpoint gave it.
+std::optional<double> person_threshold_of(const infer::CheckpointSummary& model);
 
 // InputError / UsageError for a bad scene, checkpoint or output folder, before anything is written.
 ScenarioResult run_scenario(const ScenarioRequest& request);

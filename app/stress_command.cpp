@@ -1,12 +1,13 @@
 // radar4d stress SWEEP --checkpoint CKPT --out DIR: every point of a sweep (sim/scene/sweep_file.hpp)
 // run as `radar4d run` runs a scene (app/scenario_run.hpp) into DIR/points/<NN>/, then the
-// report: DIR/report.json, report.md and report.html with the table (person Dice, IoU,
-// precision and recall per point, the Dice of the EA view's resolution oracle on the same frames
-// (infer/metrics/resolution_oracle.hpp) and the median count of radar points on people), per
-// axis a PNG plot of the two Dices, IoU and recall against the swept value (the mean over the
-// other axes' values in a grid), and the strips of the worst points (lowest person Dice) as
-// DIR/worst-<k>.png. On a cluster each job-array task runs one point (--point K) and a last job
-// writes the report from the points' files (--report).
+// report: DIR/report.json, report.md and report.html with the table (per point the person Dice,
+// IoU, precision and recall of the masks the model wrote, at the checkpoint's person threshold
+// when it has one; the argmax Dice, the paper's rule; the Dice of the EA view's resolution
+// oracle on the same frames (infer/metrics/resolution_oracle.hpp) and the median count of radar
+// points on people), per axis a PNG plot of the two Dices, IoU and recall against the swept
+// value (the mean over the other axes' values in a grid), and the strips of the worst points
+// (lowest person Dice) as DIR/worst-<k>.png. On a cluster each job-array task runs one point
+// (--point K) and a last job writes the report from the points' files (--report).
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -62,12 +63,23 @@ struct LivePointFigures {
 struct PointResult {
   std::vector<std::string> shown;  // per axis
   std::size_t frames = 0;
-  infer::ClassMetrics person;
+  infer::ClassMetrics person;  // of the masks the run wrote: its decision's, else the argmax ones
+  infer::ClassMetrics argmax;  // the paper's rule
+  std::optional<double> person_threshold;  // the checkpoint's, when the masks used one
   std::optional<double> oracle_dice;  // the resolution oracle's (absent from runs before it)
   std::optional<int> person_points;   // the median per scored frame (absent from runs before it)
   fs::path folder;
   std::optional<LivePointFigures> live;
 };
+
+// How the masks were decided, for the report's first line: the checkpoint's person threshold
+// (every point ran the same checkpoint), else argmax.
+std::string rule_text(const std::vector<PointResult>& results) {
+  if (results.empty() || !results.front().person_threshold) return " (argmax)";
+  char text[64];
+  std::snprintf(text, sizeof text, " (person probability above the checkpoint's threshold %.2f)", *results.front().person_threshold);
+  return text;
+}
 
 std::string point_name(std::size_t index, std::size_t count) {
   const int digits = count > 100 ? 3 : 2;
@@ -135,13 +147,15 @@ Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& resu
   std::ostringstream md, html;
   md << "# Stress report: " << sweep.file.filename().string() << "\n\n"
      << "Base scene `" << sweep.base.string() << "`, checkpoint `" << checkpoint.string() << "`, " << results.size()
-     << " points. Person metrics over each point's predicted frames (tmva4d.md).\n\n|";
+     << " points. Person metrics over each point's predicted frames (tmva4d.md), of the masks the model wrote"
+     << rule_text(results) << "; argmax dice: the paper's rule.\n\n|";
   html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Stress report: " << html_escape(sweep.file.filename().string())
        << "</title>\n<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}"
           "td,th{border:1px solid #999;padding:4px 10px;text-align:right}img{max-width:100%}</style></head><body>\n"
        << "<h1>Stress report: " << html_escape(sweep.file.filename().string()) << "</h1>\n<p>Base scene <code>"
        << html_escape(sweep.base.string()) << "</code>, checkpoint <code>" << html_escape(checkpoint.string()) << "</code>, "
-       << results.size() << " points.</p>\n<table>\n<tr>";
+       << results.size() << " points. Person metrics of the masks the model wrote" << html_escape(rule_text(results))
+       << "; argmax dice: the paper's rule.</p>\n<table>\n<tr>";
   std::string rule = "|";
   for (const sim::SweepAxis& axis : sweep.axes) {
     md << " " << axis.label << " |";
@@ -149,10 +163,11 @@ Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& resu
     html << "<th>" << html_escape(axis.label) << "</th>";
   }
   const bool live = !results.empty() && results.front().live;
-  md << " frames | dice | iou | precision | recall | oracle dice | person points |"
+  md << " frames | dice | iou | precision | recall | argmax dice | oracle dice | person points |"
      << (live ? " achieved Hz | p95 latency ms |" : "") << "\n"
-     << rule << " --- | --- | --- | --- | --- | --- | --- |" << (live ? " --- | --- |" : "") << "\n";
-  html << "<th>frames</th><th>dice</th><th>iou</th><th>precision</th><th>recall</th><th>oracle dice</th><th>person points</th>"
+     << rule << " --- | --- | --- | --- | --- | --- | --- | --- |" << (live ? " --- | --- |" : "") << "\n";
+  html << "<th>frames</th><th>dice</th><th>iou</th><th>precision</th><th>recall</th><th>argmax dice</th><th>oracle dice</th>"
+          "<th>person points</th>"
        << (live ? "<th>achieved Hz</th><th>p95 latency ms</th>" : "") << "</tr>\n";
   r.json["sweep"] = sweep.file.string();
   r.json["base"] = sweep.base.string();
@@ -170,10 +185,11 @@ Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& resu
     const std::string oracle = p.oracle_dice ? fixed4(*p.oracle_dice) : std::string("n/a");
     const std::string points = p.person_points ? std::to_string(*p.person_points) : std::string("n/a");
     md << " " << p.frames << " | " << fixed4(p.person.dice) << " | " << fixed4(p.person.iou) << " | "
-       << fixed4(p.person.precision) << " | " << fixed4(p.person.recall) << " | " << oracle << " | " << points << " |";
+       << fixed4(p.person.precision) << " | " << fixed4(p.person.recall) << " | " << fixed4(p.argmax.dice) << " | " << oracle
+       << " | " << points << " |";
     html << "<td>" << p.frames << "</td><td>" << fixed4(p.person.dice) << "</td><td>" << fixed4(p.person.iou) << "</td><td>"
-         << fixed4(p.person.precision) << "</td><td>" << fixed4(p.person.recall) << "</td><td>" << oracle << "</td><td>"
-         << points << "</td>";
+         << fixed4(p.person.precision) << "</td><td>" << fixed4(p.person.recall) << "</td><td>" << fixed4(p.argmax.dice)
+         << "</td><td>" << oracle << "</td><td>" << points << "</td>";
     if (p.live) {
       char figures[64];
       std::snprintf(figures, sizeof figures, "%.2f | %.1f", p.live->achieved_hz, p.live->end_to_end_p95_ms);
@@ -186,6 +202,8 @@ Report make_report(const sim::Sweep& sweep, const std::vector<PointResult>& resu
     html << "</tr>\n";
     entry["frames"] = p.frames;
     entry["person"] = infer::to_json(p.person);
+    entry["argmax_person"] = infer::to_json(p.argmax);
+    if (p.person_threshold) entry["person_threshold"] = *p.person_threshold;
     if (p.oracle_dice) entry["oracle_dice"] = *p.oracle_dice;
     if (p.person_points) entry["person_points_median"] = *p.person_points;
     entry["folder"] = fs::relative(p.folder, out).string();
@@ -283,12 +301,17 @@ int run_stress(const StressOptions& options) {
     }
     try {
       const nlohmann::json metrics = nlohmann::json::parse(read_text_file(metrics_file));
-      const nlohmann::json& person = metrics.at("person");
+      const auto class_metrics = [](const nlohmann::json& person) {
+        return infer::ClassMetrics{person.at("precision").get<double>(), person.at("recall").get<double>(),
+                                   person.at("iou").get<double>(), person.at("dice").get<double>()};
+      };
       result.frames = metrics.at("frames").get<std::size_t>();
-      result.person.dice = person.at("dice").get<double>();
-      result.person.iou = person.at("iou").get<double>();
-      result.person.precision = person.at("precision").get<double>();
-      result.person.recall = person.at("recall").get<double>();
+      result.argmax = class_metrics(metrics.at("person"));
+      result.person = result.argmax;
+      if (metrics.contains("decision")) {
+        result.person = class_metrics(metrics.at("decision").at("person"));
+        result.person_threshold = metrics.at("decision").at("person_threshold").get<double>();
+      }
       if (metrics.contains("resolution_oracle")) {
         result.oracle_dice = metrics.at("resolution_oracle").at("person").at("dice").get<double>();
       }

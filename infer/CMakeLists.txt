@@ -10,6 +10,7 @@ add_library(radar4d_infer_data
   dataset/dataset4d.cpp
   metrics/segmentation_metrics.cpp
   metrics/resolution_oracle.cpp
+  metrics/decision_threshold.cpp
   io/png_stored.cpp
 )
 # The heatmaps are bit-identical to OpenCV and NumPy only without fused multiply-adds.

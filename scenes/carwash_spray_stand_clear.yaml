@@ -5,7 +5,7 @@ name: carwash_spray_stand_clear
 seed: 201
 frames: 40
 frame_rate_hz: 10
-tags: {environment: carwash, motion: stationary, visibility: clear, action: stand}
+tags: {environment: carwash, motion: stationary, visibility: clear, action: stand, group: carwash_spray_stand}
 
 world:
   - mesh: assets/environments/carwash.glb

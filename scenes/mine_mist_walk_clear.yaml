@@ -5,7 +5,7 @@ name: mine_mist_walk_clear
 seed: 106
 frames: 40
 frame_rate_hz: 10
-tags: {environment: mine, motion: stationary, visibility: clear, action: walk}
+tags: {environment: mine, motion: stationary, visibility: clear, action: walk, group: mine_mist_walk}
 
 world:
   - mesh: assets/environments/mine.glb

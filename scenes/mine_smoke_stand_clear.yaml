@@ -5,7 +5,7 @@ name: mine_smoke_stand_clear
 seed: 107
 frames: 40
 frame_rate_hz: 10
-tags: {environment: mine, motion: stationary, visibility: clear, action: stand}
+tags: {environment: mine, motion: stationary, visibility: clear, action: stand, group: mine_smoke_stand}
 
 world:
   - mesh: assets/environments/mine.glb

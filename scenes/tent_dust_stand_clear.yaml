@@ -5,7 +5,7 @@ name: tent_dust_stand_clear
 seed: 305
 frames: 40
 frame_rate_hz: 10
-tags: {environment: tent, motion: stationary, visibility: clear, action: stand}
+tags: {environment: tent, motion: stationary, visibility: clear, action: stand, group: tent_dust_stand}
 
 world:
   - mesh: assets/environments/tent.glb

@@ -25,6 +25,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "infer/metrics/decision_threshold.hpp"
 #include "infer/model/torch_save_reader.hpp"
 
 namespace radar4d::infer {
@@ -172,6 +173,8 @@ CheckpointShape checked_meta(const nlohmann::json& meta, const std::string& file
     if (!padding.is_number_integer()) fail("\"convlstm_time_padding\" must be an integer");
     shape.convlstm_time_padding = padding.get<std::int64_t>();
   }
+  if (shape.classes == 2) person_threshold_of(meta, file);  // a malformed "decision" fails here, at load
+  else if (meta.contains(kDecisionKey)) fail("\"decision\": a person threshold needs a two-class network");
   const auto frames = meta["frames"].get<std::int64_t>();
   if (frames != variant->frames) {
     fail("\"frames\" is " + std::to_string(frames) + ", but " + variant->name + " takes " +

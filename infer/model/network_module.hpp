@@ -122,6 +122,14 @@ struct EvalRequest {
   std::vector<std::string> by;       // scene tags to break the metrics down by
   std::filesystem::path metrics_out; // metrics.json; empty = none
   int batch_size = 4;
+  // The person decision threshold the "decision" metrics use: this when set, else the
+  // checkpoint's (infer/model/checkpoint.hpp) unless argmax_only; with neither there are no
+  // "decision" metrics.
+  std::optional<double> person_threshold;
+  bool argmax_only = false;
+  // When set, the threshold of person_threshold_grid() with the best person Dice on the split is
+  // written with the checkpoint's tensors and metadata to this file (a new checkpoint).
+  std::filesystem::path choose_threshold_out;
   RunOptions run;
 };
 
@@ -135,6 +143,9 @@ struct InferRequest {
   std::filesystem::path out;         // OUT/<sequence>/<frame>.mask.png and .probs.npy
   std::string split = "all";
   int batch_size = 4;
+  // The masks' person threshold: this when set, else the checkpoint's unless argmax_only, else argmax.
+  std::optional<double> person_threshold;
+  bool argmax_only = false;
   RunOptions run;
 };
 
@@ -143,21 +154,30 @@ struct InferResult {
   double milliseconds_per_frame = 0.0;  // network only
 };
 
+// One frame's prediction: the mask by the checkpoint's decision rule (its person threshold,
+// infer/model/checkpoint.hpp, else argmax), what infer and run write, and the mask by argmax, the
+// paper's rule its metrics use. The same vector twice without a threshold.
+struct FramePrediction {
+  std::vector<std::uint8_t> mask;
+  std::vector<std::uint8_t> argmax_mask;
+};
+
 // A checkpoint's network kept loaded to predict frame after frame as frames arrive (`radar4d run
 // --live`). Each frame's five views (network_shape(), the checkpoint's point statistics and
 // realization) go in as they come; once the network's T frames are in, predict() gives the
-// newest frame's mask from it and its T − 1 predecessors, exactly as `infer` does for that frame
-// of a dataset (the same normalisation, network and rule: person where its probability exceeds
-// the background's). Not thread-safe: one thread pushes and predicts.
+// newest frame's masks from it and its T − 1 predecessors, exactly as `infer` does for that
+// frame of a dataset (the same normalisation, network and rules). Not thread-safe: one thread
+// pushes and predicts.
 class FramePredictor {
  public:
   virtual ~FramePredictor() = default;
   virtual int frames() const = 0;  // T
+  virtual std::optional<double> person_threshold() const = 0;  // the checkpoint's; nullopt: argmax
   // std::invalid_argument when a view is not its network_shape().
   virtual void push(const HeatmapSet& views) = 0;
   virtual bool ready() const = 0;  // T frames pushed
-  // The 128 × 128 mask (row-major, 1 = person) of the newest frame; std::logic_error unless ready().
-  virtual std::vector<std::uint8_t> predict() = 0;
+  // The 128 × 128 masks (row-major, 1 = person) of the newest frame; std::logic_error unless ready().
+  virtual FramePrediction predict() = 0;
 };
 
 class NetworkModule {

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "core/error.hpp"
+#include "infer/metrics/decision_threshold.hpp"
 #include "infer/model/inference_net.hpp"
 
 namespace radar4d::infer {
@@ -46,6 +47,15 @@ torch::Tensor forward(Tmva4dNet& net, const std::array<torch::Tensor, 5>& inputs
 std::vector<std::uint8_t> predicted_labels(const torch::Tensor& logits) {
   const torch::Tensor labels = logits.argmax(1).to(torch::kCPU, torch::kUInt8).contiguous();
   return {labels.data_ptr<std::uint8_t>(), labels.data_ptr<std::uint8_t>() + labels.numel()};
+}
+
+std::vector<float> person_probabilities(const torch::Tensor& logits) {
+  const torch::Tensor person = torch::softmax(logits, 1).select(1, 1).to(torch::kCPU).contiguous();
+  return {person.data_ptr<float>(), person.data_ptr<float>() + person.numel()};
+}
+
+std::vector<std::uint8_t> decided_labels(const torch::Tensor& logits, std::optional<double> person_threshold) {
+  return person_threshold ? person_mask_at(person_probabilities(logits), *person_threshold) : predicted_labels(logits);
 }
 
 double for_each_prediction(Tmva4dNet& net, const Dataset4dIndex& dataset, std::span<const SampleRef> samples,

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -33,6 +34,12 @@ torch::Tensor forward(Tmva4dNet& net, const std::array<torch::Tensor, 5>& inputs
 
 // The class of each pixel (argmax over the classes) of logits (B, K, H, W): B·H·W values on the CPU.
 std::vector<std::uint8_t> predicted_labels(const torch::Tensor& logits);
+// The person probability (softmax over the two classes, float32, as infer writes to probs.npy)
+// of each pixel of two-class logits (B, 2, H, W): B·H·W values on the CPU.
+std::vector<float> person_probabilities(const torch::Tensor& logits);
+// The mask a checkpoint's decision rule gives: person_mask_at(person_probabilities, threshold)
+// with a person threshold, else predicted_labels (argmax).
+std::vector<std::uint8_t> decided_labels(const torch::Tensor& logits, std::optional<double> person_threshold);
 
 // Runs `net` in eval mode without gradients over `batches` of `samples` (on the CPU through
 // Tmva4dInference, infer/model/inference_net.hpp): loads each batch (with its masks when

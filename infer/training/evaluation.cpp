@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <system_error>
@@ -11,6 +12,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "infer/dataset/dataset4d.hpp"
+#include "infer/metrics/decision_threshold.hpp"
 #include "infer/metrics/resolution_oracle.hpp"
 #include "infer/metrics/segmentation_metrics.hpp"
 #include "infer/model/checkpoint.hpp"
@@ -61,60 +63,102 @@ EvalResult evaluate_tmva4d(const EvalRequest& request) {
       normalisation_for(checkpoint.meta, request.checkpoint.string(), dataset, request.run.notice);
   checkpoint.net->to(device);
 
-  // One matrix (and resolution oracle) per sequence; the split's and each tag value's are sums of them.
-  std::map<std::string, ConfusionMatrix> by_sequence;
+  // The decision rule's threshold: the option's, else the checkpoint's; none means argmax only.
+  if (request.person_threshold && !is_person_threshold(*request.person_threshold)) {
+    throw UsageError("--threshold: expected a person probability strictly between 0 and 1");
+  }
+  const std::optional<double> checkpoint_threshold = person_threshold_of(checkpoint.meta, request.checkpoint.string());
+  const std::optional<double> threshold =
+      request.person_threshold ? request.person_threshold : request.argmax_only ? std::nullopt : checkpoint_threshold;
+
+  // Per sequence: the argmax matrix, the decision rule's, and the resolution oracle; the split's
+  // and each tag value's are sums of them. The threshold sweep is the split's alone.
+  struct SequenceCounts {
+    ConfusionMatrix argmax = ConfusionMatrix(2);
+    ConfusionMatrix decided = ConfusionMatrix(2);
+    ResolutionOracle oracle;
+    std::size_t frames = 0;
+  };
   const ResolutionOracle no_masks_yet;
-  std::map<std::string, ResolutionOracle> oracle_by_sequence;
-  std::map<std::string, std::size_t> frames_by_sequence;
+  std::map<std::string, SequenceCounts> by_sequence;
+  ThresholdSweep sweep;
   const std::vector<BatchRange> batches = make_batches(samples, request.batch_size);
   std::size_t done = 0;
   for_each_prediction(checkpoint.net, dataset, samples, batches, normalisation, /*with_masks=*/true, device,
                       [&](const SampleBatch& batch, const torch::Tensor& logits) {
                         const std::vector<std::uint8_t> predicted = predicted_labels(logits);
+                        const std::vector<float> person = person_probabilities(logits);
+                        const std::vector<std::uint8_t> decided =
+                            threshold ? person_mask_at(person, *threshold) : std::vector<std::uint8_t>();
+                        sweep.add(batch.masks, person);
                         const std::size_t pixels = batch.masks.size() / batch.size();
                         for (std::size_t b = 0; b < batch.size(); ++b) {
-                          const std::string& sequence = batch.samples[b].sequence;
-                          auto [matrix, inserted] = by_sequence.try_emplace(sequence, 2);
-                          matrix->second.add(std::span(batch.masks).subspan(b * pixels, pixels),
-                                             std::span(predicted).subspan(b * pixels, pixels));
-                          oracle_by_sequence.try_emplace(sequence, no_masks_yet)
-                              .first->second.add(std::span(batch.masks).subspan(b * pixels, pixels));
-                          ++frames_by_sequence[sequence];
+                          SequenceCounts& counts =
+                              by_sequence.try_emplace(batch.samples[b].sequence, SequenceCounts{ConfusionMatrix(2), ConfusionMatrix(2), no_masks_yet, 0})
+                                  .first->second;
+                          const auto truth = std::span(batch.masks).subspan(b * pixels, pixels);
+                          counts.argmax.add(truth, std::span(predicted).subspan(b * pixels, pixels));
+                          if (threshold) counts.decided.add(truth, std::span(decided).subspan(b * pixels, pixels));
+                          counts.oracle.add(truth);
+                          ++counts.frames;
                         }
                         done += batch.size();
                         if (request.run.progress) request.run.progress({static_cast<std::int64_t>(done),
                                                                 static_cast<std::int64_t>(samples.size()), ""});
                       });
 
-  ConfusionMatrix total(2);
-  for (const auto& [sequence, matrix] : by_sequence) total.add(matrix);
-  ResolutionOracle total_oracle = no_masks_yet;
-  for (const auto& [sequence, oracle] : oracle_by_sequence) total_oracle.add(oracle);
-  json metrics = metrics_json(total, samples.size());
-  metrics["resolution_oracle"] = to_json(total_oracle.best());
+  // An entry of the metrics: the paper's (argmax) metrics, the decision rule's, the oracle's.
+  const auto entry_json = [&](const SequenceCounts& counts) {
+    json entry = metrics_json(counts.argmax, counts.frames);
+    if (threshold) {
+      json decision = metrics_json(counts.decided, counts.frames);
+      decision.erase("frames");
+      decision["person_threshold"] = *threshold;
+      entry["decision"] = decision;
+    }
+    entry["resolution_oracle"] = to_json(counts.oracle.best());
+    return entry;
+  };
+  const auto sum_of = [&](const auto& wanted) {
+    SequenceCounts sum{ConfusionMatrix(2), ConfusionMatrix(2), no_masks_yet, 0};
+    for (const auto& [sequence, counts] : by_sequence) {
+      if (!wanted(sequence)) continue;
+      sum.argmax.add(counts.argmax);
+      sum.decided.add(counts.decided);
+      sum.oracle.add(counts.oracle);
+      sum.frames += counts.frames;
+    }
+    return sum;
+  };
+  json metrics = entry_json(sum_of([](const std::string&) { return true; }));
+  if (threshold) metrics["decision"]["source"] = request.person_threshold ? "--threshold" : "checkpoint";
+  metrics["thresholds"] = to_json(sweep);
   metrics["split"] = request.split;
   metrics["checkpoint"] = request.checkpoint.string();
   metrics["dataset"] = dataset.root.string();
   if (!request.by.empty()) {
     json by = json::object();
     for (const std::string& tag : request.by) {
-      std::map<std::string, ConfusionMatrix> matrices;
-      std::map<std::string, ResolutionOracle> oracles;
-      std::map<std::string, std::size_t> counts;
-      for (const auto& [sequence, matrix] : by_sequence) {
-        const std::string value = tag_value(dataset, sequence, tag);
-        matrices.try_emplace(value, 2).first->second.add(matrix);
-        oracles.try_emplace(value, no_masks_yet).first->second.add(oracle_by_sequence.at(sequence));
-        counts[value] += frames_by_sequence.at(sequence);
+      std::set<std::string> values;
+      for (const auto& [sequence, counts] : by_sequence) values.insert(tag_value(dataset, sequence, tag));
+      json entries = json::object();
+      for (const std::string& value : values) {
+        entries[value] = entry_json(sum_of([&](const std::string& sequence) { return tag_value(dataset, sequence, tag) == value; }));
       }
-      json values = json::object();
-      for (const auto& [value, matrix] : matrices) {
-        values[value] = metrics_json(matrix, counts.at(value));
-        values[value]["resolution_oracle"] = to_json(oracles.at(value).best());
-      }
-      by[tag] = values;
+      by[tag] = entries;
     }
     metrics["by"] = by;
+  }
+  if (!request.choose_threshold_out.empty()) {
+    const ThresholdSweep::Choice chosen = sweep.best();
+    const double argmax_dice = metrics.at("person").at("dice").get<double>();
+    json meta = checkpoint.meta;
+    meta[kDecisionKey] = decision_json(chosen.threshold, request.split, chosen.person.dice, argmax_dice);
+    checkpoint.net->to(torch::kCPU);
+    save_checkpoint(request.choose_threshold_out, checkpoint.net, meta);
+    metrics["chosen_threshold"] = {{"person_threshold", chosen.threshold},
+                                   {"person", to_json(chosen.person)},
+                                   {"checkpoint", request.choose_threshold_out.string()}};
   }
   if (!request.metrics_out.empty()) {
     std::error_code ec;

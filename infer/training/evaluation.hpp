@@ -12,6 +12,12 @@
 //                         "resolution_oracle": {...}}}}}   (with --by)
 // resolution_oracle: the person metrics of the EA view's resolution oracle on the same masks
 // (infer/metrics/resolution_oracle.hpp), the most the representation allows.
+// With a person threshold (the request's, else the checkpoint's; infer/metrics/decision_threshold.hpp)
+// every entry also holds "decision": {"person_threshold": t, "person": {...}, "background": {...}},
+// the metrics of the masks that rule gives (what infer writes), and the top one its "source"
+// ("checkpoint" or "--threshold"); "person" stays the paper's argmax figure. The top level also
+// holds "thresholds": [{"threshold", "person": {...}}] over person_threshold_grid(), and with
+// choose_threshold_out "chosen_threshold": {"person_threshold", "person", "checkpoint"}.
 // Sequences without the tag are counted under the value "(none)", so each tag's frames add up
 // to N.
 #pragma once

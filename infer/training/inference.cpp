@@ -4,6 +4,7 @@
 
 #include <deque>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -13,6 +14,7 @@
 #include "infer/dataset/dataset4d.hpp"
 #include "infer/dataset/npy.hpp"
 #include "infer/heatmap/heatmaps.hpp"
+#include "infer/metrics/decision_threshold.hpp"
 #include "infer/model/checkpoint.hpp"
 #include "infer/model/inference_net.hpp"
 #include "infer/training/batch_tensors.hpp"
@@ -24,6 +26,20 @@ namespace {
 
 std::size_t cells(GridShape shape) { return static_cast<std::size_t>(shape.rows) * static_cast<std::size_t>(shape.cols); }
 
+// The masks of one sample from its softmax (background plane, then person): infer's rules, the
+// argmax one (person where softmax(person) > softmax(background)) and the decision one (the
+// person threshold when there is one, else argmax).
+FramePrediction prediction_of(const float* softmax, std::optional<double> person_threshold) {
+  const std::size_t pixels = static_cast<std::size_t>(kMaskSize) * kMaskSize;
+  const float* background = softmax;
+  const float* person = background + pixels;
+  FramePrediction prediction;
+  prediction.argmax_mask.resize(pixels);
+  for (std::size_t i = 0; i < pixels; ++i) prediction.argmax_mask[i] = person[i] > background[i];
+  prediction.mask = person_threshold ? person_mask_at(std::span(person, pixels), *person_threshold) : prediction.argmax_mask;
+  return prediction;
+}
+
 class CheckpointFramePredictor final : public FramePredictor {
  public:
   CheckpointFramePredictor(const std::filesystem::path& file, const RunOptions& run)
@@ -34,6 +50,7 @@ class CheckpointFramePredictor final : public FramePredictor {
                        "training set's view statistics; run `radar4d infer` on a dataset instead");
     }
     normalisation_ = normalisation_from_json(checkpoint_.meta.at("normalisation"), file.string());
+    person_threshold_ = person_threshold_of(checkpoint_.meta, file.string());
     frames_ = checkpoint_.net->variant().frames;
     checkpoint_.net->eval();
     checkpoint_.net->to(device_);
@@ -49,6 +66,7 @@ class CheckpointFramePredictor final : public FramePredictor {
   }
 
   int frames() const override { return frames_; }
+  std::optional<double> person_threshold() const override { return person_threshold_; }
   bool ready() const override { return static_cast<int>(window_.size()) == frames_; }
 
   void push(const HeatmapSet& views) override {
@@ -69,7 +87,7 @@ class CheckpointFramePredictor final : public FramePredictor {
     window_.push_back(std::move(planes));
   }
 
-  std::vector<std::uint8_t> predict() override {
+  FramePrediction predict() override {
     if (!ready()) throw std::logic_error("FramePredictor::predict: fewer than T frames pushed");
     for (View view : kViews) {
       const std::size_t v = static_cast<std::size_t>(view);
@@ -82,20 +100,15 @@ class CheckpointFramePredictor final : public FramePredictor {
     const std::array<torch::Tensor, 5> inputs = network_inputs(batch_, device_);
     const torch::Tensor logits = folded_ ? folded_->forward(inputs[0], inputs[1], inputs[2], inputs[3], inputs[4])
                                          : forward(checkpoint_.net, inputs).to(torch::kCPU);
-    // The rule infer writes masks by: person where softmax(person) > softmax(background).
     const torch::Tensor probabilities = torch::softmax(logits, 1).contiguous();
-    const float* background = probabilities.data_ptr<float>();
-    const std::size_t pixels = static_cast<std::size_t>(kMaskSize) * kMaskSize;
-    const float* person = background + pixels;
-    std::vector<std::uint8_t> mask(pixels);
-    for (std::size_t i = 0; i < pixels; ++i) mask[i] = person[i] > background[i];
-    return mask;
+    return prediction_of(probabilities.data_ptr<float>(), person_threshold_);
   }
 
  private:
   torch::Device device_;
   LoadedCheckpoint checkpoint_;
   ViewNormalisation normalisation_;
+  std::optional<double> person_threshold_;
   int frames_ = 0;
   std::optional<Tmva4dInference> folded_;
   std::deque<std::array<std::vector<float>, 5>> window_;  // oldest first, by View
@@ -118,6 +131,12 @@ InferResult infer_tmva4d(const InferRequest& request) {
   const std::vector<SampleRef> samples = split_samples(dataset, request.split, checkpoint.net->variant().frames);
   const ViewNormalisation normalisation =
       normalisation_for(checkpoint.meta, request.checkpoint.string(), dataset, request.run.notice);
+  if (request.person_threshold && !is_person_threshold(*request.person_threshold)) {
+    throw UsageError("--threshold: expected a person probability strictly between 0 and 1");
+  }
+  const std::optional<double> checkpoint_threshold = person_threshold_of(checkpoint.meta, request.checkpoint.string());
+  const std::optional<double> person_threshold =
+      request.person_threshold ? request.person_threshold : request.argmax_only ? std::nullopt : checkpoint_threshold;
   checkpoint.net->to(device);
 
   // Predictions go to a staging folder inside OUT and move into place once every one is written,
@@ -151,13 +170,11 @@ InferResult infer_tmva4d(const InferRequest& request) {
         for (std::size_t b = 0; b < batch.size(); ++b) {
           const SampleRef& sample = batch.samples[b];
           const std::string& frame = dataset.frames.at(sample.sequence).at(sample.last_frame);
-          const float* background = values + b * 2 * pixels;
-          const float* person = background + pixels;
-          std::vector<std::uint8_t> mask(pixels);
-          for (std::size_t i = 0; i < pixels; ++i) mask[i] = person[i] > background[i];
+          const float* softmax = values + b * 2 * pixels;
           const fs::path stem = staging / sample.sequence / frame;
-          write_npy(fs::path(stem.string() + ".probs.npy"), probability_shape, std::vector<float>(background, person + pixels));
-          write_mask_png(fs::path(stem.string() + ".mask.png"), {kMaskSize, kMaskSize}, mask);
+          write_npy(fs::path(stem.string() + ".probs.npy"), probability_shape, std::vector<float>(softmax, softmax + 2 * pixels));
+          write_mask_png(fs::path(stem.string() + ".mask.png"), {kMaskSize, kMaskSize},
+                         prediction_of(softmax, person_threshold).mask);
         }
         done += batch.size();
         if (request.run.progress) {

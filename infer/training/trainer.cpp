@@ -17,6 +17,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "infer/dataset/dataset4d.hpp"
+#include "infer/metrics/decision_threshold.hpp"
 #include "infer/metrics/segmentation_metrics.hpp"
 #include "infer/model/checkpoint.hpp"
 #include "infer/model/losses.hpp"
@@ -137,16 +138,21 @@ bool write_curves(const fs::path& file, const std::vector<LogRow>& rows) {
 struct ValidationScore {
   double mean_dice = 0.0;    // over the classes
   double person_dice = 0.0;
+  ThresholdSweep::Choice threshold;  // the person threshold with the best person Dice
 };
 
 ValidationScore validate(Tmva4dNet& net, const Dataset4dIndex& dataset, const std::vector<SampleRef>& samples,
                          const std::vector<BatchRange>& batches, const ViewNormalisation& normalisation,
                          const torch::Device& device) {
   ConfusionMatrix matrix(2);
+  ThresholdSweep sweep;
   for_each_prediction(net, dataset, samples, batches, normalisation, /*with_masks=*/true, device,
-                      [&](const SampleBatch& batch, const torch::Tensor& logits) { matrix.add(batch.masks, predicted_labels(logits)); });
+                      [&](const SampleBatch& batch, const torch::Tensor& logits) {
+                        matrix.add(batch.masks, predicted_labels(logits));
+                        sweep.add(batch.masks, person_probabilities(logits));
+                      });
   const double background = matrix.metrics(0).dice, person = matrix.metrics(1).dice;
-  return {(background + person) / 2.0, person};
+  return {(background + person) / 2.0, person, sweep.best()};
 }
 
 // Where the run stands: what --resume restores besides the tensors.
@@ -155,6 +161,7 @@ struct RunState {
   std::optional<double> best_mean_dice;
   double best_person_dice = 0.0;
   std::int64_t best_step = 0;
+  nlohmann::json best_decision;  // best.ckpt's "decision" (null before the first validation)
   std::optional<ValidationScore> last_score;
 };
 
@@ -167,6 +174,7 @@ RunState restored_state(const json& training, const std::string& file) {
       state.best_mean_dice = training.at("best_mean_dice").get<double>();
       state.best_person_dice = training.at("best_person_dice").get<double>();
       state.best_step = training.at("best_step").get<std::int64_t>();
+      state.best_decision = training.value("best_decision", json());
     }
     if (training.at("mean_dice").is_number()) {
       state.last_score = ValidationScore{training.at("mean_dice").get<double>(), training.at("person_dice").get<double>()};
@@ -367,6 +375,11 @@ TrainResult train_tmva4d(const TrainRequest& request) {
   write_file_atomically(log_file, log_text(log));
   std::ofstream log_out(log_file, std::ios::app);
 
+  auto decision_of = [&](const ValidationScore& score) {
+    json decision = decision_json(score.threshold.threshold, validation_split, score.threshold.person.dice, score.person_dice);
+    decision["step"] = state.step;
+    return decision;
+  };
   auto checkpoint_meta = [&](const std::optional<ValidationScore>& score) {
     json training = {{"config", config},
                      {"dataset", fs::weakly_canonical(dataset.root).string()},
@@ -377,10 +390,13 @@ TrainResult train_tmva4d(const TrainRequest& request) {
                      {"best_mean_dice", optional_number(state.best_mean_dice)},
                      {"best_person_dice", state.best_person_dice},
                      {"best_step", state.best_step},
+                     {"best_decision", state.best_decision},
                      {"mean_dice", score ? json(score->mean_dice) : json(nullptr)},
                      {"person_dice", score ? json(score->person_dice) : json(nullptr)}};
     json meta = {{"normalisation", to_json(normalisation)}, {"pcd_stats", pcd_stats}, {"training", training}};
     meta["realization"] = realization.empty() ? json(nullptr) : json(realization);
+    // The person threshold this step's validation chose, so that the checkpoint predicts with it.
+    if (score) meta[kDecisionKey] = decision_of(*score);
     return meta;
   };
   auto save_last = [&]() {
@@ -449,6 +465,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
         state.best_mean_dice = score->mean_dice;
         state.best_person_dice = score->person_dice;
         state.best_step = state.step;
+        state.best_decision = decision_of(*score);
         save_checkpoint(best_file, net, checkpoint_meta(score));
       }
       save_last();
@@ -491,7 +508,8 @@ TrainResult train_tmva4d(const TrainRequest& request) {
                     {"best", {{"checkpoint", best_file.string()},
                               {"step", state.best_step},
                               {"mean_dice", optional_number(state.best_mean_dice)},
-                              {"person_dice", state.best_person_dice}}},
+                              {"person_dice", state.best_person_dice},
+                              {"decision", state.best_decision}}},
                     {"last", {{"checkpoint", last_file.string()},
                               {"step", state.step},
                               {"mean_dice", state.last_score ? json(state.last_score->mean_dice) : json(nullptr)},

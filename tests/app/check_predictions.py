@@ -1,12 +1,13 @@
 #!/usr/bin/python3
 """Checks the output of `radar4d infer` with NumPy and an independent PNG decoder.
 
-Usage: check_predictions.py OUT
+Usage: check_predictions.py OUT [THRESHOLD]
 
 Every OUT/<sequence>/<frame>.mask.png must be a non-interlaced 8-bit grayscale 128 x 128 PNG
 holding only 0 and 255, beside a <frame>.probs.npy that NumPy loads as float32 (2, 128, 128),
-sums to 1 over axis 0, and whose argmax is the mask (person 255). Prints `ok N predictions`;
-exits with status 1 and a message otherwise.
+sums to 1 over axis 0, and whose argmax is the mask (person 255), or with THRESHOLD whose
+person probability is above float32(THRESHOLD) exactly where the mask is person. Prints `ok N
+predictions`; exits with status 1 and a message otherwise.
 """
 import os
 import sys
@@ -29,6 +30,7 @@ def read_gray8_png(path):
 
 def main():
     out = sys.argv[1]
+    threshold = np.float32(sys.argv[2]) if len(sys.argv) > 2 else None
     count = 0
     for sequence in sorted(os.listdir(out)):
         folder = os.path.join(out, sequence)
@@ -49,8 +51,11 @@ def main():
                 fail("%s: dtype %s shape %s" % (probs_file, probs.dtype, probs.shape))
             if not np.allclose(probs.sum(axis=0), 1.0, atol=1e-5) or probs.min() < 0:
                 fail("%s: not a softmax over axis 0" % probs_file)
-            if not np.array_equal(np.argmax(probs, axis=0).astype(np.uint8) * 255, mask):
-                fail("%s: argmax does not agree with the mask" % probs_file)
+            if threshold is None:
+                if not np.array_equal(np.argmax(probs, axis=0).astype(np.uint8) * 255, mask):
+                    fail("%s: argmax does not agree with the mask" % probs_file)
+            elif not np.array_equal((probs[1] > threshold).astype(np.uint8) * 255, mask):
+                fail("%s: the person probability above %s does not agree with the mask" % (probs_file, sys.argv[2]))
             count += 1
     if count == 0:
         fail("no prediction in %s" % out)

@@ -287,12 +287,10 @@ TEST(Project, RadarFramePointsWithoutCalibrationAndUnwritableOutputsAreRefused) 
 // under --frames, and all points in one split group; a `group` tag joins a scene to another's.
 TEST(GenerateSweeps, EachPointIsTheSequenceOfItsSceneAndGroupsShareASplit) {
   TempDir tmp;
-  // A twin that names the scene it copies as its group (meshes resolve from the assets folder,
-  // so the copy may live anywhere).
-  std::string twin = read_bytes(kScenes / "tent_dust_stand_clear.yaml");
-  const std::size_t tags_end = twin.find("}", twin.find("tags: {"));
-  ASSERT_NE(tags_end, std::string::npos);
-  twin.insert(tags_end, ", group: tent_dust_stand");
+  // A twin that names the scene it copies as its group, as the library's clear twins do (meshes
+  // resolve from the assets folder, so the copy may live anywhere).
+  const std::string twin = read_bytes(kScenes / "tent_dust_stand_clear.yaml");
+  ASSERT_THAT(twin, HasSubstr("group: tent_dust_stand}"));
   write_text(tmp / "tent_dust_stand_twin.yaml", twin);
   write_text(tmp / "yard_seeds.yaml", "version: 1\nbase: " + (kScenes / "yard_demo.yaml").string() +
                                           "\nframes: 2\nvary:\n  - key: seed\n    values: [5, 6]\n");

@@ -115,9 +115,19 @@ TEST_F(RunCommand, WritesFramesPredictionsMetricsAndStripAndScoresAsNumPyDoes) {
     EXPECT_GE(value, 0.0) << key;
     EXPECT_LE(value, 1.0) << key;
   }
+  // The masks written are the checkpoint's decision: train recorded a person threshold in it.
+  const CommandResult shown = run_radar4d("models show " + quote(checkpoint()));
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  const nlohmann::json meta = nlohmann::json::parse(shown.out.substr(shown.out.find('{')));
+  ASSERT_TRUE(meta.contains("decision")) << meta.dump();
+  const double threshold = meta.at("decision").at("person_threshold").get<double>();
+  ASSERT_TRUE(metrics.contains("decision")) << metrics.dump();
+  EXPECT_EQ(metrics.at("decision").at("person_threshold").get<double>(), threshold);
   // The generated dataset of the same scene, frames and seed has the same ground truth.
+  char threshold_text[32];
+  std::snprintf(threshold_text, sizeof threshold_text, "%.17g", threshold);
   const CommandResult numpy = run_command(quote(RADAR4D_PYTHON) + " " + quote(kRunMetricsChecker) + " " + quote(out) +
-                                          " " + quote(dataset() / "Dataset4d") + " tent_dust_stand_clear");
+                                          " " + quote(dataset() / "Dataset4d") + " tent_dust_stand_clear " + threshold_text);
   ASSERT_EQ(numpy.exit_code, 0) << numpy.err;
   const nlohmann::json expected = nlohmann::json::parse(numpy.out);
   std::printf("[ run ] person metrics %s, NumPy's %s\n", metrics.at("person").dump().c_str(),
@@ -128,6 +138,8 @@ TEST_F(RunCommand, WritesFramesPredictionsMetricsAndStripAndScoresAsNumPyDoes) {
   EXPECT_LT(expected.at("person").at("precision").get<double>(), 1.0) << "nor any wrong";
   for (const char* key : {"dice", "iou", "precision", "recall"}) {
     EXPECT_NEAR(metrics.at("person").at(key).get<double>(), expected.at("person").at(key).get<double>(), 1e-12) << key;
+    EXPECT_NEAR(metrics.at("decision").at("person").at(key).get<double>(), expected.at("masks").at(key).get<double>(), 1e-12)
+        << key;
   }
   // The resolution oracle on the same annotations, as its NumPy peer computes it.
   const nlohmann::json& oracle = metrics.at("resolution_oracle");
@@ -221,6 +233,8 @@ TEST_F(RunCommand, LiveRunPredictsWhatRunPredictsAndReportsEachStage) {
   EXPECT_EQ(metrics.at("frames"), 4);
   EXPECT_EQ(metrics.at("person"), expected.at("person"));
   EXPECT_EQ(metrics.at("background"), expected.at("background"));
+  ASSERT_TRUE(expected.contains("decision"));
+  EXPECT_EQ(metrics.at("decision"), expected.at("decision"));
   EXPECT_EQ(metrics.at("resolution_oracle"), expected.at("resolution_oracle"));
   EXPECT_EQ(metrics.at("person_points_per_frame"), expected.at("person_points_per_frame"));
 
@@ -278,7 +292,7 @@ TEST_F(RunCommand, ATwoPointSweepWritesAReportWithTwoRows) {
     EXPECT_TRUE(fs::is_regular_file(out / file)) << file;
   }
   const std::string markdown = read_text(out / "report.md");
-  // frames, dice, iou, precision, recall, oracle dice
+  // frames, then dice, iou, precision, recall (of the masks written), argmax dice
   const std::regex row(R"(\| (6|12) \| 1 \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \|)");
   int rows = 0;
   for (std::sregex_iterator it(markdown.begin(), markdown.end(), row), end; it != end; ++it, ++rows) {
@@ -293,7 +307,12 @@ TEST_F(RunCommand, ATwoPointSweepWritesAReportWithTwoRows) {
   ASSERT_EQ(report.at("points").size(), 2u);
   for (const nlohmann::json& point : report.at("points")) {
     const nlohmann::json own = read_json(out / point.at("folder").get<std::string>() / "metrics.json");
-    EXPECT_EQ(point.at("person"), own.at("person"));
+    // The masks written are at the checkpoint's threshold: the table holds their metrics, and
+    // the argmax ones beside them.
+    ASSERT_TRUE(own.contains("decision")) << own.dump();
+    EXPECT_EQ(point.at("person"), own.at("decision").at("person"));
+    EXPECT_EQ(point.at("argmax_person"), own.at("person"));
+    EXPECT_EQ(point.at("person_threshold"), own.at("decision").at("person_threshold"));
     EXPECT_EQ(point.at("frames"), own.at("frames"));
     // The person stands in the open: the oracle finds most of it.
     EXPECT_EQ(point.at("oracle_dice"), own.at("resolution_oracle").at("person").at("dice"));

@@ -79,7 +79,8 @@ TEST(SceneLibrary, CoversThePapersConditions) {
   EXPECT_TRUE(group) << "no scene has a group of 3 or more";
 }
 
-// Each X_clear.yaml is X.yaml without its particles: same seed, people and rig, visibility clear.
+// Each X_clear.yaml is X.yaml without its particles: same seed, people and rig, visibility clear,
+// and in X's split group, so that a dataset never trains on one of the two while testing the other.
 TEST(SceneLibrary, EachClearReferenceIsItsParticleSceneWithoutTheParticles) {
   int references = 0;
   for (const auto& file : library_scenes()) {
@@ -94,6 +95,8 @@ TEST(SceneLibrary, EachClearReferenceIsItsParticleSceneWithoutTheParticles) {
     EXPECT_EQ(clear.tags.at("visibility"), "clear") << file.filename();
     EXPECT_NE(foggy.tags.at("visibility"), "clear") << sibling.filename();
     EXPECT_EQ(clear.seed, foggy.seed) << file.filename();
+    EXPECT_EQ(clear.tags.at("group"), sibling.stem().string()) << file.filename();
+    EXPECT_EQ(foggy.tags.count("group"), 0u) << sibling.filename() << " is its own group";
     EXPECT_EQ(clear.people.size(), foggy.people.size()) << file.filename();
     EXPECT_EQ(clear.world.size(), foggy.world.size()) << file.filename();
   }
@@ -102,7 +105,7 @@ TEST(SceneLibrary, EachClearReferenceIsItsParticleSceneWithoutTheParticles) {
 
 // The training variations (assets/models/training/): no point names a split group, so
 // `generate` puts each sweep's points in one group named after the sweep, apart from its base
-// scene's (the library scenes name none), and every point keeps the base's other tags, which
+// scene's (their bases name none), and every point keeps the base's other tags, which
 // `--stratify` and `eval --by` read.
 TEST(SceneLibrary, TrainingVariationsAreEachASplitGroupAndKeepTheirBasesTags) {
   const auto sweeps = yaml_files_in(fs::path(RADAR4D_SOURCE_DIR) / "assets" / "models" / "training");

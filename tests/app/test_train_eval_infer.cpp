@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <regex>
 
@@ -22,6 +23,7 @@ using ::testing::HasSubstr;
 const fs::path kScenes = fs::path(RADAR4D_SOURCE_DIR) / "scenes";
 const fs::path kPredictionChecker = fs::path(RADAR4D_SOURCE_DIR) / "tests/app/check_predictions.py";
 const fs::path kOraclePeer = fs::path(RADAR4D_SOURCE_DIR) / "tests/infer/metrics/resolution_oracle_peer.py";
+const fs::path kThresholdPeer = fs::path(RADAR4D_SOURCE_DIR) / "tests/app/threshold_peer.py";
 
 // The acceptance run's options, chosen from measured runs on this dataset (2-core machine shared
 // with other work): Adam at 1e-2 decayed ×0.8 every 2 epochs with batch 2 reaches person Dice
@@ -94,6 +96,16 @@ class AcceptanceRun : public ::testing::Test {
   void check_eval_table_and_tags() const;
   void check_infer_on_the_dataset() const;
   void check_infer_on_simulate_output() const;
+  void check_decision_threshold() const;
+  // The person threshold train recorded in best.ckpt, as its summary gives it, and as text.
+  double person_threshold() const {
+    return read_json(run_dir() / "summary.json").at("best").at("decision").at("person_threshold").get<double>();
+  }
+  std::string person_threshold_text() const {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", person_threshold());
+    return text;
+  }
 
   TempDir tmp_;
   CommandResult trained_;
@@ -116,6 +128,10 @@ TEST_F(AcceptanceRun, Cnn3ReachesPersonDice09AndItsCheckpointEvaluatesAndInfers)
   {
     SCOPED_TRACE("infer on simulate output");
     check_infer_on_simulate_output();
+  }
+  {
+    SCOPED_TRACE("the person decision threshold");
+    check_decision_threshold();
   }
 }
 
@@ -182,9 +198,10 @@ void AcceptanceRun::check_eval_table_and_tags() const {
   // and the same as the NumPy oracle computes from the split's evaluated annotations.
   const nlohmann::json& oracle = metrics.at("resolution_oracle");
   std::smatch oracle_row;
-  ASSERT_TRUE(std::regex_search(eval.out, oracle_row, std::regex(R"(\nall(\s+[0-9.]+){5}\s+([0-9.]+)\s+([0-9.]+)\n)"))) << eval.out;
-  EXPECT_NEAR(std::stod(oracle_row[2]), oracle.at("person").at("dice").get<double>(), 5e-5);
-  EXPECT_NEAR(std::stod(oracle_row[3]), oracle.at("person").at("iou").get<double>(), 5e-5);
+  // (the row's last two columns, after the threshold's)
+  ASSERT_TRUE(std::regex_search(eval.out, oracle_row, std::regex(R"(\nall(?:\s+[0-9.]+)*\s+([0-9.]+)\s+([0-9.]+)\n)"))) << eval.out;
+  EXPECT_NEAR(std::stod(oracle_row[1]), oracle.at("person").at("dice").get<double>(), 5e-5);
+  EXPECT_NEAR(std::stod(oracle_row[2]), oracle.at("person").at("iou").get<double>(), 5e-5);
   for (const auto& [value, entry] : metrics.at("by").at("environment").items()) {
     const double dice = entry.at("resolution_oracle").at("person").at("dice").get<double>();
     EXPECT_GT(dice, 0.0) << value;
@@ -214,7 +231,9 @@ void AcceptanceRun::check_infer_on_the_dataset() const {
   EXPECT_EQ(files.size(), 36u) << "18 samples, two files each";
   EXPECT_TRUE(fs::is_regular_file(out / "tent_dust_stand_clear" / "000002.mask.png"));
   EXPECT_FALSE(fs::exists(out / "tent_dust_stand_clear" / "000001.mask.png")) << "frame 1 has one predecessor only";
-  const CommandResult check = run_command(std::string(RADAR4D_PYTHON) + " " + quote(kPredictionChecker) + " " + quote(out));
+  // The masks are the checkpoint's decision: person above its threshold.
+  const CommandResult check = run_command(std::string(RADAR4D_PYTHON) + " " + quote(kPredictionChecker) + " " + quote(out) +
+                                          " " + person_threshold_text());
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
   EXPECT_THAT(check.out, HasSubstr("ok 18 predictions"));
 }
@@ -231,7 +250,8 @@ void AcceptanceRun::check_infer_on_simulate_output() const {
   ASSERT_EQ(infer.exit_code, 0) << infer.err;
   EXPECT_THAT(infer.out, HasSubstr("2 frames predicted"));
   EXPECT_FALSE(fs::exists(out / ".radar4d-projected")) << "the projected copy is removed";
-  const CommandResult check = run_command(std::string(RADAR4D_PYTHON) + " " + quote(kPredictionChecker) + " " + quote(out));
+  const CommandResult check = run_command(std::string(RADAR4D_PYTHON) + " " + quote(kPredictionChecker) + " " + quote(out) +
+                                          " " + person_threshold_text());
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
   EXPECT_THAT(check.out, HasSubstr("ok 2 predictions"));
   // Projected as the training set was, the simulated frames are the dataset's, and so are the
@@ -240,6 +260,94 @@ void AcceptanceRun::check_infer_on_simulate_output() const {
   for (const std::string& file : list_tree(out)) {
     ASSERT_TRUE(fs::exists(dataset_predictions / file)) << file;
     EXPECT_TRUE(read_bytes(out / file) == read_bytes(dataset_predictions / file)) << file;
+  }
+}
+
+void AcceptanceRun::check_decision_threshold() const {
+  // train chose the threshold on its validation split (Train here) at the best step, from the grid.
+  const nlohmann::json summary = read_json(run_dir() / "summary.json");
+  const nlohmann::json& decision = summary.at("best").at("decision");
+  EXPECT_EQ(decision.at("chosen_on"), "Train");
+  EXPECT_EQ(decision.at("step"), summary.at("best").at("step"));
+  const double threshold = person_threshold();
+  EXPECT_NEAR(threshold * 20, std::round(threshold * 20), 1e-9) << "a twentieth";
+  std::printf("[ acceptance ] person threshold %.2f: Dice %.4f (argmax %.4f)\n", threshold,
+              decision.at("person_dice").get<double>(), decision.at("argmax_person_dice").get<double>());
+
+  // eval with the checkpoint's threshold, validation's batch size, choosing one on the same split.
+  const fs::path metrics_file = tmp_.path() / "decision" / "metrics.json";
+  const fs::path chosen = tmp_.path() / "decision" / "chosen.ckpt";
+  const CommandResult eval = run_radar4d("eval " + quote(data_dir()) + " --checkpoint " + quote(checkpoint()) +
+                                         " --split Train --batch 2 --threads 1 --out " + quote(metrics_file) +
+                                         " --choose-threshold " + quote(chosen));
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  const nlohmann::json metrics = read_json(metrics_file);
+  ASSERT_TRUE(metrics.contains("decision")) << metrics.dump();
+  EXPECT_EQ(metrics.at("decision").at("person_threshold").get<double>(), threshold);
+  EXPECT_EQ(metrics.at("decision").at("source"), "checkpoint");
+  EXPECT_NEAR(metrics.at("decision").at("person").at("dice").get<double>(), decision.at("person_dice").get<double>(), 1e-12)
+      << "the same split, network and batches as train's validation";
+  EXPECT_NEAR(metrics.at("person").at("dice").get<double>(), decision.at("argmax_person_dice").get<double>(), 1e-12);
+  // The sweep's row at that threshold (counted from the probabilities) is the decision's masks' figure.
+  const nlohmann::json& rows = metrics.at("thresholds");
+  ASSERT_EQ(rows.size(), 19u);
+  bool found = false;
+  for (const nlohmann::json& row : rows) {
+    if (row.at("threshold").get<double>() != threshold) continue;
+    found = true;
+    EXPECT_EQ(row.at("person"), metrics.at("decision").at("person"));
+  }
+  EXPECT_TRUE(found);
+  EXPECT_EQ(metrics.at("chosen_threshold").at("person_threshold").get<double>(), threshold) << "the split train chose on";
+  // The table: the threshold's columns, and the choice.
+  EXPECT_THAT(eval.out, HasSubstr("dice@"));
+  EXPECT_THAT(eval.out, HasSubstr("chosen person threshold"));
+  std::smatch row;
+  ASSERT_TRUE(std::regex_search(eval.out, row, std::regex(R"(\nall(\s+[0-9.]+){5}\s+([0-9.]+)\s+([0-9.]+)\s+[0-9.]+\s+[0-9.]+\n)")))
+      << eval.out;
+  EXPECT_NEAR(std::stod(row[2]), metrics.at("decision").at("person").at("dice").get<double>(), 5e-5);
+  EXPECT_NEAR(std::stod(row[3]), metrics.at("decision").at("person").at("iou").get<double>(), 5e-5);
+
+  // The chosen checkpoint records its choice; --threshold argmax ignores it and leaves the paper's figures.
+  const CommandResult shown = run_radar4d("models show " + quote(chosen));
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  const nlohmann::json meta = nlohmann::json::parse(shown.out.substr(shown.out.find('{')));
+  EXPECT_EQ(meta.at("decision").at("chosen_on"), "Train");
+  EXPECT_EQ(meta.at("decision").at("person_threshold").get<double>(), threshold);
+  const fs::path argmax_file = tmp_.path() / "decision" / "argmax.json";
+  const CommandResult argmax = run_radar4d("eval " + quote(data_dir()) + " --checkpoint " + quote(chosen) +
+                                           " --split Train --batch 2 --threads 1 --threshold argmax --out " + quote(argmax_file));
+  ASSERT_EQ(argmax.exit_code, 0) << argmax.err;
+  const nlohmann::json argmax_metrics = read_json(argmax_file);
+  EXPECT_FALSE(argmax_metrics.contains("decision"));
+  EXPECT_EQ(argmax_metrics.at("person"), metrics.at("person"));
+
+  // Per threshold, NumPy's Dice from infer's probabilities (the same batches as eval's default).
+  const fs::path sweep_file = tmp_.path() / "decision" / "sweep.json";
+  const CommandResult sweep = run_radar4d("eval " + quote(data_dir()) + " --checkpoint " + quote(checkpoint()) +
+                                          " --split Train --threads 1 --out " + quote(sweep_file));
+  ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
+  const CommandResult peer = run_command(std::string(RADAR4D_PYTHON) + " " + quote(kThresholdPeer) + " " +
+                                         quote(tmp_.path() / "predictions") + " " + quote(data_dir() / "Dataset4d"));
+  ASSERT_EQ(peer.exit_code, 0) << peer.err;
+  const nlohmann::json expected = nlohmann::json::parse(peer.out);
+  const nlohmann::json ours = read_json(sweep_file).at("thresholds");
+  ASSERT_EQ(expected.size(), ours.size());
+  for (std::size_t k = 0; k < ours.size(); ++k) {
+    EXPECT_EQ(ours[k].at("threshold").get<double>(), expected[k].at("threshold").get<double>());
+    EXPECT_NEAR(ours[k].at("person").at("dice").get<double>(), expected[k].at("dice").get<double>(), 1e-12)
+        << "threshold " << expected[k].at("threshold");
+  }
+
+  // infer --threshold: masks at another threshold, and at argmax.
+  for (const std::string& option : {std::string("0.3"), std::string("argmax")}) {
+    const fs::path out = tmp_.path() / ("predictions-" + option);
+    const CommandResult infer = run_radar4d("infer " + quote(data_dir()) + " --checkpoint " + quote(checkpoint()) +
+                                            " --threads 1 --threshold " + option + " --out " + quote(out));
+    ASSERT_EQ(infer.exit_code, 0) << infer.err;
+    const CommandResult check = run_command(std::string(RADAR4D_PYTHON) + " " + quote(kPredictionChecker) + " " + quote(out) +
+                                            (option == "argmax" ? std::string() : " " + option));
+    EXPECT_EQ(check.exit_code, 0) << option << ": " << check.out << check.err;
   }
 }
 
@@ -319,6 +427,15 @@ TEST_F(ShortRuns, BadInputIsExitCode2NamingTheFileOrOption) {
   const CommandResult tag = run_radar4d("eval " + dataset + " --checkpoint " + quote(good) + " --split Train --by weather");
   expect_bad(tag, "weather");
   EXPECT_THAT(tag.err, HasSubstr("environment"));
+  // A person threshold outside (0, 1), or not a number.
+  for (const char* value : {"1.5", "0", "half"}) {
+    expect_bad(run_radar4d("eval " + dataset + " --checkpoint " + quote(good) + " --split Train --threshold " + value),
+               "--threshold");
+    expect_bad(run_radar4d("infer " + dataset + " --checkpoint " + quote(good) + " --threshold " + value + " --out " +
+                           quote(tmp / "p")),
+               "--threshold");
+  }
+  EXPECT_FALSE(fs::exists(tmp / "p"));
   // Unknown variant, unknown loss, frames that do not fit, no CUDA.
   const std::string train = "train " + dataset + " --out " + quote(tmp / "r") + " --max-steps 1 ";
   expect_bad(run_radar4d(train + "--model tmva4d-cnn-4"), "tmva4d-cnn-4");

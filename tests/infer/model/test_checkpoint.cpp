@@ -15,6 +15,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "infer/metrics/decision_threshold.hpp"
 #include "infer/model/checkpoint.hpp"
 #include "infer/model/tmva4d.hpp"
 #include "tests/support/cli_support.hpp"
@@ -157,7 +158,9 @@ void expect_same_state(Tmva4dNet& a, Tmva4dNet& b) {
 
 TEST_F(CheckpointTest, NativeCheckpointRoundTripsTensorsAndMeta) {
   Tmva4dNet net = random_net("tmva4d-intconvlstm-light", 0.0625);
-  const nlohmann::json extra = {{"normalisation", {{"ea", {{"min_val", -3.5}, {"max_val", 41.25}}}}}, {"epoch", 7}};
+  const nlohmann::json extra = {{"normalisation", {{"ea", {{"min_val", -3.5}, {"max_val", 41.25}}}}},
+                                {"epoch", 7},
+                                {"decision", decision_json(0.85, "Validation", 0.61, 0.38)}};
   save_checkpoint(dir_ / "sub" / "model.ckpt", net, extra);
   EXPECT_FALSE(fs::exists(temporary_path_for(dir_ / "sub" / "model.ckpt")));
   const LoadedCheckpoint loaded = load_checkpoint(dir_ / "sub" / "model.ckpt");
@@ -172,6 +175,11 @@ TEST_F(CheckpointTest, NativeCheckpointRoundTripsTensorsAndMeta) {
   expected_meta["classes"] = 2;
   expected_meta["frames"] = 5;
   EXPECT_EQ(loaded.meta, expected_meta);
+  EXPECT_EQ(person_threshold_of(loaded.meta, "model.ckpt"), 0.85);
+  EXPECT_EQ(loaded.meta.at("decision").at("chosen_on"), "Validation");
+  nlohmann::json argmax_meta = loaded.meta;
+  argmax_meta.erase("decision");
+  EXPECT_EQ(person_threshold_of(argmax_meta, "model.ckpt"), std::nullopt) << "no decision: argmax";
 
   const CheckpointSummary summary = summarize_checkpoint(dir_ / "sub" / "model.ckpt");
   EXPECT_EQ(summary.parameters, count_trainable_parameters(*net));
@@ -373,6 +381,10 @@ TEST_F(CheckpointTest, MetadataThatDoesNotFitTheTensorsIsAnInputError) {
       {[](nlohmann::json& m) { m["width"] = -1; }, "width"},
       {[](nlohmann::json& m) { m.erase("classes"); }, "no \"classes\" entry"},
       {[](nlohmann::json& m) { m = nlohmann::json::array(); }, "expected a JSON object"},
+      // A person decision threshold outside (0, 1), or not a number.
+      {[](nlohmann::json& m) { m["decision"] = {{"person_threshold", 1.5}}; }, "\"person_threshold\" is a number in (0, 1)"},
+      {[](nlohmann::json& m) { m["decision"] = {{"person_threshold", "high"}}; }, "\"decision\" must be an object"},
+      {[](nlohmann::json& m) { m["decision"] = 0.9; }, "\"decision\" must be an object"},
   };
   for (const auto& [edit, expected] : edits) {
     edit_meta(dir_ / "cnn3.ckpt", dir_ / "edited.ckpt", edit);
