@@ -53,6 +53,9 @@ std::string tag_value(const Dataset4dIndex& dataset, const std::string& sequence
 
 EvalResult evaluate_tmva4d(const EvalRequest& request) {
   if (request.batch_size < 1) throw UsageError("--batch: expected at least 1");
+  if (request.person_threshold && !is_person_threshold(*request.person_threshold)) {
+    throw UsageError("--threshold: expected a person probability strictly between 0 and 1");
+  }
   const torch::Device device = start_run(request.run).device;
   LoadedCheckpoint checkpoint = load_checkpoint(request.checkpoint);
   const Dataset4dIndex dataset = open_dataset4d(request.dataset);
@@ -64,9 +67,6 @@ EvalResult evaluate_tmva4d(const EvalRequest& request) {
   checkpoint.net->to(device);
 
   // The decision rule's threshold: the option's, else the checkpoint's; none means argmax only.
-  if (request.person_threshold && !is_person_threshold(*request.person_threshold)) {
-    throw UsageError("--threshold: expected a person probability strictly between 0 and 1");
-  }
   const std::optional<double> checkpoint_threshold = person_threshold_of(checkpoint.meta, request.checkpoint.string());
   const std::optional<double> threshold =
       request.person_threshold ? request.person_threshold : request.argmax_only ? std::nullopt : checkpoint_threshold;
@@ -79,7 +79,7 @@ EvalResult evaluate_tmva4d(const EvalRequest& request) {
     ResolutionOracle oracle;
     std::size_t frames = 0;
   };
-  const ResolutionOracle no_masks_yet;
+  const SequenceCounts no_counts_yet{ConfusionMatrix(2), ConfusionMatrix(2), ResolutionOracle(), 0};
   std::map<std::string, SequenceCounts> by_sequence;
   ThresholdSweep sweep;
   const std::vector<BatchRange> batches = make_batches(samples, request.batch_size);
@@ -94,8 +94,7 @@ EvalResult evaluate_tmva4d(const EvalRequest& request) {
                         const std::size_t pixels = batch.masks.size() / batch.size();
                         for (std::size_t b = 0; b < batch.size(); ++b) {
                           SequenceCounts& counts =
-                              by_sequence.try_emplace(batch.samples[b].sequence, SequenceCounts{ConfusionMatrix(2), ConfusionMatrix(2), no_masks_yet, 0})
-                                  .first->second;
+                              by_sequence.try_emplace(batch.samples[b].sequence, no_counts_yet).first->second;
                           const auto truth = std::span(batch.masks).subspan(b * pixels, pixels);
                           counts.argmax.add(truth, std::span(predicted).subspan(b * pixels, pixels));
                           if (threshold) counts.decided.add(truth, std::span(decided).subspan(b * pixels, pixels));
@@ -120,7 +119,7 @@ EvalResult evaluate_tmva4d(const EvalRequest& request) {
     return entry;
   };
   const auto sum_of = [&](const auto& wanted) {
-    SequenceCounts sum{ConfusionMatrix(2), ConfusionMatrix(2), no_masks_yet, 0};
+    SequenceCounts sum = no_counts_yet;
     for (const auto& [sequence, counts] : by_sequence) {
       if (!wanted(sequence)) continue;
       sum.argmax.add(counts.argmax);
