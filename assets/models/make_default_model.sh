@@ -8,7 +8,7 @@
 # mean Dice at argmax) with the person decision threshold that validation chose; its Test-split
 # metrics broken down by scene tags; and a `radar4d run` of the built-in scene (which is in
 # neither) as a figure. An interrupted run continues where it stopped (generate and train both
-# resume). About 17 min of generating and 40 min of training on 2 cores.
+# resume). On 2 cores, 9–17 min of generating and 18–35 min of training, by machine.
 #
 #   assets/models/make_default_model.sh [BUILD_DIR] [WORK_DIR]
 set -eu

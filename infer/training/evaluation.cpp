@@ -79,7 +79,6 @@ EvalResult evaluate_tmva4d(const EvalRequest& request) {
     ResolutionOracle oracle;
     std::size_t frames = 0;
   };
-  const SequenceCounts no_counts_yet{ConfusionMatrix(2), ConfusionMatrix(2), ResolutionOracle(), 0};
   std::map<std::string, SequenceCounts> by_sequence;
   ThresholdSweep sweep;
   const std::vector<BatchRange> batches = make_batches(samples, request.batch_size);
@@ -93,8 +92,7 @@ EvalResult evaluate_tmva4d(const EvalRequest& request) {
                         sweep.add(batch.masks, person);
                         const std::size_t pixels = batch.masks.size() / batch.size();
                         for (std::size_t b = 0; b < batch.size(); ++b) {
-                          SequenceCounts& counts =
-                              by_sequence.try_emplace(batch.samples[b].sequence, no_counts_yet).first->second;
+                          SequenceCounts& counts = by_sequence[batch.samples[b].sequence];
                           const auto truth = std::span(batch.masks).subspan(b * pixels, pixels);
                           counts.argmax.add(truth, std::span(predicted).subspan(b * pixels, pixels));
                           if (threshold) counts.decided.add(truth, std::span(decided).subspan(b * pixels, pixels));
@@ -119,7 +117,7 @@ EvalResult evaluate_tmva4d(const EvalRequest& request) {
     return entry;
   };
   const auto sum_of = [&](const auto& wanted) {
-    SequenceCounts sum = no_counts_yet;
+    SequenceCounts sum;
     for (const auto& [sequence, counts] : by_sequence) {
       if (!wanted(sequence)) continue;
       sum.argmax.add(counts.argmax);
