@@ -21,8 +21,14 @@ Progress::~Progress() {
 
 void Progress::advance(size_t done, std::string_view status) {
   if (!status.empty()) status_ = status;
+  const auto now = std::chrono::steady_clock::now();
+  if (!reported_) {
+    reported_ = true;
+    first_done_ = done;
+    first_time_ = now;
+    last_logged_decile_ = std::min(done, total_) * 10 / total_;
+  }
   if (terminal_) {
-    const auto now = std::chrono::steady_clock::now();
     if (now - last_draw_ < std::chrono::milliseconds(100) && done < total_) return;
     last_draw_ = now;
     draw(done, false);
@@ -31,8 +37,7 @@ void Progress::advance(size_t done, std::string_view status) {
   const size_t decile = done * 10 / total_;
   if (decile > last_logged_decile_ && done < total_) {
     last_logged_decile_ = decile;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    spdlog::info("{}: {}/{} {} ({:.1f} {}/s){}{}", what_, done, total_, unit_, elapsed > 0 ? done / elapsed : 0.0, unit_,
+    spdlog::info("{}: {}/{} {} ({:.1f} {}/s){}{}", what_, done, total_, unit_, rate(done, now), unit_,
                  status_.empty() ? "" : "  ", status_);
   }
 }
@@ -46,18 +51,24 @@ void Progress::finish() {
   }
 }
 
+double Progress::rate(size_t done, std::chrono::steady_clock::time_point now) const {
+  const double seconds = std::chrono::duration<double>(now - first_time_).count();
+  return reported_ && done > first_done_ && seconds > 0 ? static_cast<double>(done - first_done_) / seconds : 0.0;
+}
+
 void Progress::draw(size_t done, bool final) {
   constexpr int kWidth = 30;
   const double fraction = std::min(1.0, static_cast<double>(done) / static_cast<double>(total_));
   const int filled = static_cast<int>(fraction * kWidth);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double rate = elapsed > 0 ? done / elapsed : 0.0;
-  const double eta = rate > 0 ? (total_ - std::min(done, total_)) / rate : 0.0;
+  const auto now = std::chrono::steady_clock::now();
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double per_second = rate(done, now);
+  const double eta = per_second > 0 ? (total_ - std::min(done, total_)) / per_second : 0.0;
   std::string bar(static_cast<size_t>(filled), '#');
   bar.resize(kWidth, '.');
   // \033[K clears what a longer earlier line left on the right.
   std::fprintf(stderr, "\r%s [%s] %zu/%zu %s  %.1f %s/s  %s %.0fs  %s\033[K", what_.c_str(), bar.c_str(),
-               std::min(done, total_), total_, unit_.c_str(), rate, unit_.c_str(), final ? "took" : "eta",
+               std::min(done, total_), total_, unit_.c_str(), per_second, unit_.c_str(), final ? "took" : "eta",
                final ? elapsed : eta, status_.c_str());
   std::fflush(stderr);
 }

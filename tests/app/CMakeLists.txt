@@ -67,3 +67,6 @@ target_link_libraries(radar4d_fail_writes PRIVATE ${CMAKE_DL_LIBS})
 radar4d_add_test(test_faults SOURCES ../faults/test_faults.cpp LIBS GTest::gmock LABELS training COST 20)
 target_compile_definitions(test_faults PRIVATE RADAR4D_FAIL_WRITES_LIBRARY="$<TARGET_FILE:radar4d_fail_writes>")
 add_dependencies(test_faults radar4d radar4d_fail_writes)
+
+# The progress reports' log lines (app/progress.cpp, compiled in: it is part of the radar4d binary).
+radar4d_add_test(test_progress SOURCES test_progress.cpp ${RADAR4D_ROOT}/app/progress.cpp LIBS radar4d_logging)

@@ -64,7 +64,8 @@ TEST(Cli, ProgressBarOnATerminalAndLogLinesOtherwise) {
   ASSERT_EQ(piped.exit_code, 0) << piped.err;
   EXPECT_EQ(piped.err.find('\r'), std::string::npos);
   EXPECT_EQ(piped.err.find("simulate ["), std::string::npos);
-  // Log lines at each tenth passed: 1/4, 2/4 and 3/4 (the last is the summary line instead).
+  // Log lines at each tenth passed after the first report: 2/4 and 3/4 (the last is the summary
+  // line instead).
   EXPECT_NE(piped.err.find("simulate: 2/4 frames"), std::string::npos) << piped.err;
   EXPECT_NE(piped.err.find("wrote 4 frames"), std::string::npos) << piped.err;
 }
