@@ -4,11 +4,11 @@
 # 120 frames each: 158 sequences, 9,350 frames), split by split group (a scene, its clear twin
 # and each sweep's points are one group each), stratified by action and visibility with split
 # seed 119, so the Test groups share no sequence with training; TMVA4D-CNN-5 at width 1/8
-# trained on it for 1,000 steps, validated every 500, keeping the best validation (the paper's
+# trained on it for 2,000 steps, validated every 500, keeping the best validation (the paper's
 # mean Dice at argmax) with the person decision threshold that validation chose; its Test-split
 # metrics broken down by scene tags; and a `radar4d run` of the built-in scene (which is in
 # neither) as a figure. An interrupted run continues where it stopped (generate and train both
-# resume). On 2 cores, 9–17 min of generating and 18–35 min of training, by machine.
+# resume). On 2 cores, 9–17 min of generating and 35–70 min of training, by machine.
 #
 #   assets/models/make_default_model.sh [BUILD_DIR] [WORK_DIR]
 set -eu
@@ -27,7 +27,7 @@ resume=""
 resume=""
 [ -f "$work/run/last.ckpt" ] && resume="--resume"
 "$radar4d" train "$work/dataset" --model tmva4d-cnn-5 --width 0.125 --batch 6 --lr 2e-3 --lr-decay 0.8 \
-  --lr-decay-epochs 1 --epochs 8 --max-steps 1000 --val-every 500 --seed 1 --threads 2 $resume --out "$work/run"
+  --lr-decay-epochs 1 --epochs 8 --max-steps 2000 --val-every 500 --seed 1 --threads 2 $resume --out "$work/run"
 
 "$radar4d" eval "$work/dataset" --checkpoint "$work/run/best.ckpt" --split Test \
   --by environment motion visibility action group --threads 2 --out "$work/metrics-test.json" | tee "$work/eval-test.txt"
