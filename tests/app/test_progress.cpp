@@ -40,14 +40,11 @@ TEST(Progress, AResumedRunLogsItsOwnRateFromTheNextTenth) {
   // A terminal gets the redrawn bar instead of log lines.
   if (isatty(fileno(stderr)) != 0) GTEST_SKIP() << "stderr is a terminal";
   constexpr auto kPause = std::chrono::milliseconds(200);
-  std::string first, later;
-  const std::string all = logged([&] {
-    Progress progress("train", 2000, "steps");
-    first = logged([&] { progress.advance(1501); });  // resumed at 1500 (decile 7)
-    std::this_thread::sleep_for(kPause);
-    progress.advance(1599);  // still decile 7
-    later = logged([&] { progress.advance(1600); });
-  });
+  Progress progress("train", 2000, "steps");
+  const std::string first = logged([&] { progress.advance(1501); });  // resumed at 1500 (decile 7)
+  std::this_thread::sleep_for(kPause);
+  progress.advance(1599);  // still decile 7
+  const std::string later = logged([&] { progress.advance(1600); });
   EXPECT_EQ(first, "") << "the first report's tenth was passed before this process began";
   ASSERT_NE(later.find("train: 1600/2000 steps"), std::string::npos) << later;
   // 99 steps in at least 0.2 s: at most 495 steps/s (counting from step 0, 1600 steps over the
