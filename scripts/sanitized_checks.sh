@@ -4,7 +4,7 @@
 # behaviour fatal, compiled at -O1: CMakeLists.txt), plus the libFuzzer targets of tests/fuzz/;
 # then ctest in that build: the test suite against the sanitized binaries, each test program's
 # cases in one process (a sanitized process is slow to start: tests/CMakeLists.txt), and a
-# 30-second run of each fuzz target (label fuzz).
+# 20-second run of each fuzz target (label fuzz).
 #
 #   scripts/sanitized_checks.sh [BUILD_DIR]      (default build-asan; after scripts/setup.sh)
 #

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <set>
+#include <string>
 
 #include "sim/scene/scene_loader.hpp"
 #include "sim/scene/sweep_file.hpp"
@@ -23,18 +25,34 @@ std::string test_name(const ::testing::TestParamInfo<fs::path>& info) { return t
 
 class LibraryScene : public ::testing::TestWithParam<fs::path> {};
 
+// The sanitized build (RADAR4D_SANITIZE) looks here for memory errors in what each scene has
+// (its meshes, people, particles, materials), which its first frame runs through; a frame takes
+// about 2 s there, and the frame-to-frame paths run sanitized in test_generate, test_determinism
+// and test_run. So it simulates one frame, and the main build three.
+#ifdef RADAR4D_SANITIZED_TESTS
+constexpr int kLibraryFrames = 1;
+#else
+constexpr int kLibraryFrames = 3;
+#endif
+
 TEST_P(LibraryScene, SimulatesAFewFrames) {
   TempDir tmp;
   const fs::path out = tmp / "out";
-  const CommandResult r = run_radar4d("simulate " + quote(GetParam()) + " --out " + quote(out) + " --frames 3");
+  const CommandResult r =
+      run_radar4d("simulate " + quote(GetParam()) + " --out " + quote(out) + " --frames " + std::to_string(kLibraryFrames));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const sim::Scene scene = sim::load_scene(GetParam().string());
-  for (const char* frame : {"000000", "000001", "000002"}) {
+  auto frame_dir = [&](int frame) {
+    char name[8];
+    std::snprintf(name, sizeof name, "%06d", frame);
+    return out / "frames" / name;
+  };
+  for (int frame = 0; frame < kLibraryFrames; ++frame) {
     for (const char* file : {"radar.pcd", "camera.png", "thermal.png", "labels.png", "frame.json"}) {
-      const fs::path path = out / "frames" / frame / file;
-      EXPECT_TRUE(fs::is_regular_file(path)) << path;
+      EXPECT_TRUE(fs::is_regular_file(frame_dir(frame) / file)) << frame_dir(frame) / file;
     }
   }
+  EXPECT_FALSE(fs::exists(frame_dir(kLibraryFrames))) << "more frames than asked for";
   for (const char* tag : {"environment", "motion", "action"}) {
     EXPECT_TRUE(scene.tags.count(tag)) << GetParam().filename() << " lacks the tag '" << tag << "'";
   }

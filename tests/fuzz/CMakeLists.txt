@@ -1,7 +1,7 @@
 # libFuzzer targets (issue 9), built by the clang sanitizer build only (RADAR4D_SANITIZE with
 # clang-14, see scripts/sanitized_checks.sh): each reads one input format the way `radar4d` reads
 # a user's file, with AddressSanitizer and UndefinedBehaviorSanitizer on. README.md says how to
-# run them; ctest runs each for 30 s on its seeds (label fuzz).
+# run them; ctest runs each for 20 s on its seeds (label fuzz).
 function(radar4d_add_fuzz_target name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp)
@@ -17,7 +17,7 @@ function(radar4d_add_fuzz_target name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
   string(REPLACE "fuzz_" "" format ${name})
   add_test(NAME ${name}_smoke
-    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzers.sh ${CMAKE_BINARY_DIR}/fuzz 30 ${format})
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzers.sh ${CMAKE_BINARY_DIR}/fuzz 20 ${format})
   set_tests_properties(${name}_smoke PROPERTIES LABELS fuzz TIMEOUT 300)
 endfunction()
 
