@@ -117,8 +117,7 @@ std::map<std::string, Split> assign_splits(const std::vector<SequenceInfo>& sequ
   // Groups keyed by name, so the order the scenes were given in does not matter.
   std::map<std::string, std::pair<double, std::vector<const SequenceInfo*>>> groups;
   for (const SequenceInfo& s : sequences) {
-    const auto tag = s.tags.find(std::string(kSplitGroupTag));
-    auto& group = groups[tag != s.tags.end() ? tag->second : s.name];
+    auto& group = groups[split_group_of(s.name, s.tags)];
     // A sequence of 0 frames still counts, so consecutive empty sequences spread over the splits.
     group.first += std::max<double>(1.0, static_cast<double>(s.frames));
     group.second.push_back(&s);

@@ -54,6 +54,12 @@ struct SequenceInfo {
 // no near-copy of a Test sequence trains. A sequence without the tag is its own group.
 inline constexpr std::string_view kSplitGroupTag = "group";
 
+// The split group of a sequence: its `group` tag, else its own name.
+inline const std::string& split_group_of(const std::string& sequence, const std::map<std::string, std::string>& tags) {
+  const auto tag = tags.find(std::string(kSplitGroupTag));
+  return tag != tags.end() ? tag->second : sequence;
+}
+
 // Whole groups of sequences to splits, deterministic in `seed`: the groups are put in a seeded
 // random order, then each goes to the split furthest below its share of frames (relative to its
 // target), so the frame fractions approach the ratios. With three or more sequences and three

@@ -26,6 +26,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr const char* kUntagged = "(none)";
+const std::map<std::string, std::string> kNoTags;
 
 // UsageError unless every tag is known to at least one sequence of the dataset.
 void check_tags(const Dataset4dIndex& dataset, const std::vector<std::string>& tags) {
@@ -34,7 +35,7 @@ void check_tags(const Dataset4dIndex& dataset, const std::vector<std::string>& t
     for (const auto& [key, value] : sequence_tags) known.insert(key);
   }
   for (const std::string& tag : tags) {
-    if (known.count(tag)) continue;
+    if (known.count(tag) || tag == kSplitGroupTag) continue;
     std::string names;
     for (const std::string& k : known) names += (names.empty() ? "" : ", ") + k;
     throw UsageError("--by " + tag + ": no sequence of " + dataset.root.string() + " has this tag (" +
@@ -42,8 +43,11 @@ void check_tags(const Dataset4dIndex& dataset, const std::vector<std::string>& t
   }
 }
 
+// The split group (kSplitGroupTag) is every sequence's: its tag, else its name, as the split
+// groups them, so a scene without the tag and its twin that names it are one row.
 std::string tag_value(const Dataset4dIndex& dataset, const std::string& sequence, const std::string& tag) {
   const auto tags = dataset.tags.find(sequence);
+  if (tag == kSplitGroupTag) return split_group_of(sequence, tags == dataset.tags.end() ? kNoTags : tags->second);
   if (tags == dataset.tags.end()) return kUntagged;
   const auto value = tags->second.find(tag);
   return value == tags->second.end() ? kUntagged : value->second;

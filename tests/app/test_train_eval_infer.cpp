@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <regex>
 
 #include "tests/support/cli_support.hpp"
@@ -400,6 +401,44 @@ TEST_F(ShortRuns, TheSameSeedGivesTheSameBytesAndAResumedRunEndsWhereTheUninterr
                                           " --val-every 2 --max-steps 6 --resume --out " + quote(resumed));
   EXPECT_EQ(other.exit_code, 2);
   EXPECT_THAT(other.err, HasSubstr("learning_rate"));
+}
+
+// --by group: each sequence's split group, as the split groups them (its group tag, else its own
+// name), so a scene and the twin whose tag names it are one row.
+TEST_F(ShortRuns, EvalByGroupGivesEachSequencesSplitGroup) {
+  TempDir tmp;
+  const CommandResult one_step =
+      run_radar4d("train " + quote(mixed()) + " " + short_options() + " --max-steps 1 --out " + quote(tmp / "run"), 300);
+  ASSERT_EQ(one_step.exit_code, 0) << one_step.err;
+  const std::string checkpoint = quote(tmp / "run" / "last.ckpt");
+  auto groups_of = [&](const fs::path& dataset, const std::string& name) {
+    const fs::path metrics_file = tmp / (name + ".json");
+    const CommandResult eval = run_radar4d("eval " + quote(dataset) + " --checkpoint " + checkpoint +
+                                           " --split Train --by group --threads 1 --out " + quote(metrics_file));
+    EXPECT_EQ(eval.exit_code, 0) << eval.err;
+    std::map<std::string, int> frames;
+    if (eval.exit_code != 0) return frames;
+    const nlohmann::json metrics = read_json(metrics_file);
+    for (const auto& [group, entry] : metrics.at("by").at("group").items()) {
+      frames[group] = entry.at("frames").get<int>();
+      EXPECT_THAT(eval.out, HasSubstr("group=" + group));
+    }
+    return frames;
+  };
+  // As generated: both scenes are `_clear` twins, whose tags name the scenes they copy.
+  const std::map<std::string, int> as_tagged = {{"mine_smoke_stand", 3}, {"tent_dust_stand", 3}};
+  EXPECT_EQ(groups_of(mixed(), "as-tagged"), as_tagged);
+  // The tent scene without the tag, and the mine scene's naming it: one group of both.
+  const fs::path twinned = tmp / "twinned";
+  fs::copy(mixed(), twinned, fs::copy_options::recursive);
+  const fs::path tags_file = twinned / "Dataset4d" / "seq_tags.json";
+  nlohmann::json tags = read_json(tags_file);
+  ASSERT_TRUE(tags.contains("tent_dust_stand_clear") && tags.contains("mine_smoke_stand_clear")) << tags.dump();
+  tags["tent_dust_stand_clear"].erase("group");
+  tags["mine_smoke_stand_clear"]["group"] = "tent_dust_stand_clear";
+  write_text(tags_file, tags.dump(2));
+  const std::map<std::string, int> together = {{"tent_dust_stand_clear", 6}};
+  EXPECT_EQ(groups_of(twinned, "twinned"), together);
 }
 
 TEST_F(ShortRuns, BadInputIsExitCode2NamingTheFileOrOption) {
