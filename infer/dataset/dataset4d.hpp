@@ -55,7 +55,7 @@ struct SequenceInfo {
 inline constexpr std::string_view kSplitGroupTag = "group";
 
 // The split group of a sequence: its `group` tag, else its own name.
-inline const std::string& split_group_of(const std::string& sequence, const std::map<std::string, std::string>& tags) {
+inline std::string split_group_of(const std::string& sequence, const std::map<std::string, std::string>& tags) {
   const auto tag = tags.find(std::string(kSplitGroupTag));
   return tag != tags.end() ? tag->second : sequence;
 }

@@ -26,7 +26,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr const char* kUntagged = "(none)";
-const std::map<std::string, std::string> kNoTags;
 
 // UsageError unless every tag is known to at least one sequence of the dataset.
 void check_tags(const Dataset4dIndex& dataset, const std::vector<std::string>& tags) {
@@ -47,7 +46,7 @@ void check_tags(const Dataset4dIndex& dataset, const std::vector<std::string>& t
 // groups them, so a scene without the tag and its twin that names it are one row.
 std::string tag_value(const Dataset4dIndex& dataset, const std::string& sequence, const std::string& tag) {
   const auto tags = dataset.tags.find(sequence);
-  if (tag == kSplitGroupTag) return split_group_of(sequence, tags == dataset.tags.end() ? kNoTags : tags->second);
+  if (tag == kSplitGroupTag) return tags == dataset.tags.end() ? sequence : split_group_of(sequence, tags->second);
   if (tags == dataset.tags.end()) return kUntagged;
   const auto value = tags->second.find(tag);
   return value == tags->second.end() ? kUntagged : value->second;
