@@ -174,10 +174,6 @@ int finalize_and_report(const infer::Dataset4dPaths& paths, const json& plan) {
   return 0;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 }  // namespace
 
 infer::SplitRatios parse_split_ratios(const std::string& text) {
@@ -285,9 +281,7 @@ int generate_dataset(const GenerateRequest& request) {
     for (std::size_t p = 0; p < sweep.points.size(); ++p) {
       PlannedSequence s;
       s.scene_file = sim::point_label(sweep, p);
-      char suffix[16];
-      std::snprintf(suffix, sizeof suffix, "-%02zu", p + 1);
-      s.name = stem + suffix;
+      s.name = stem + fmt::format("-{:02}", p + 1);
       sim::Scene scene = sim::load_scene_from_text(sweep.points[p].scene_yaml, s.scene_file, sweep.base.parent_path());
       scene.tags.try_emplace(std::string(infer::kSplitGroupTag), stem);
       plan_sequence(std::move(s), std::move(scene), sweep.frames);

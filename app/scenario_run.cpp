@@ -8,6 +8,7 @@
 #include <system_error>
 #include <vector>
 
+#include "app/progress.hpp"
 #include "app/recorded_projection.hpp"
 #include "app/run_options.hpp"
 #include "app/simulation_output.hpp"
@@ -30,10 +31,6 @@ namespace fs = std::filesystem;
 
 constexpr int kGridColumns = 6;
 constexpr int kGridPanelWidthPx = 320;
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // The one sequence folder inference wrote (the projected input holds one sequence).
 fs::path prediction_folder(const fs::path& predictions) {

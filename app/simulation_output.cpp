@@ -23,15 +23,8 @@
 #include "sim/simulator.hpp"
 
 namespace radar4d::app {
-namespace {
 
 namespace fs = std::filesystem;
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
 
 int write_simulation(const SimulationRequest& request) {
   const int threads =

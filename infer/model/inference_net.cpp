@@ -337,14 +337,6 @@ ViewBranch view_branch(const Tmva4dNetImpl& net, std::size_t v) {
   return branch;
 }
 
-std::string shape_string(const Tensor& t) {
-  std::ostringstream s;
-  s << "(";
-  for (std::int64_t d = 0; d < t.dim(); ++d) s << (d ? ", " : "") << t.size(d);
-  s << ")";
-  return s.str();
-}
-
 }  // namespace
 
 struct Tmva4dInference::Network {
@@ -368,7 +360,7 @@ struct Tmva4dInference::Network {
     std::ostringstream s;
     s << "Tmva4dInference: the " << view_prefix(view) << " input must be float CPU (B, 1, " << frames << ", " << h
       << ", " << w << ") with B = " << batch << ", got "
-      << (x.defined() ? shape_string(x) + " " + std::string(c10::toString(x.scalar_type())) : "an undefined tensor");
+      << (x.defined() ? tensor_shape_text(x) + " " + std::string(c10::toString(x.scalar_type())) : "an undefined tensor");
     throw std::invalid_argument(s.str());
   }
 

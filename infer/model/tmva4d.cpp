@@ -16,14 +16,6 @@ torch::nn::LeakyReLU leaky_relu() {
   return torch::nn::LeakyReLU(torch::nn::LeakyReLUOptions().negative_slope(0.01).inplace(true));
 }
 
-std::string shape_string(const torch::Tensor& t) {
-  std::ostringstream s;
-  s << "(";
-  for (std::int64_t d = 0; d < t.dim(); ++d) s << (d ? ", " : "") << t.size(d);
-  s << ")";
-  return s.str();
-}
-
 void check_input(const torch::Tensor& x, RadarView view, int frames, std::int64_t batch) {
   const auto [h, w] = view_size(view);
   const bool ok = x.defined() && x.dim() == 5 && x.size(0) == batch && x.size(1) == 1 && x.size(2) == frames &&
@@ -31,12 +23,20 @@ void check_input(const torch::Tensor& x, RadarView view, int frames, std::int64_
   if (!ok) {
     std::ostringstream s;
     s << "TMVA4D: the " << view_prefix(view) << " input must be (B, 1, " << frames << ", " << h << ", " << w
-      << ") with B = " << batch << ", got " << (x.defined() ? shape_string(x) : std::string("an undefined tensor"));
+      << ") with B = " << batch << ", got " << (x.defined() ? tensor_shape_text(x) : std::string("an undefined tensor"));
     throw std::invalid_argument(s.str());
   }
 }
 
 }  // namespace
+
+std::string tensor_shape_text(const torch::Tensor& t) {
+  std::ostringstream s;
+  s << "(";
+  for (std::int64_t d = 0; d < t.dim(); ++d) s << (d ? ", " : "") << t.size(d);
+  s << ")";
+  return s.str();
+}
 
 const char* view_prefix(RadarView view) {
   switch (view) {
@@ -104,7 +104,7 @@ ConvLstmImpl::ConvLstmImpl(std::int64_t in, std::int64_t hidden_channels, std::i
 torch::Tensor ConvLstmImpl::forward(torch::Tensor x) {
   if (x.dim() != 5 || x.size(3) != W_ci.size(2) || x.size(4) != W_ci.size(3)) {
     throw std::invalid_argument("ConvLSTM: input must be (B, C, T, " + std::to_string(W_ci.size(2)) + ", " +
-                                std::to_string(W_ci.size(3)) + "), got " + shape_string(x));
+                                std::to_string(W_ci.size(3)) + "), got " + tensor_shape_text(x));
   }
   const std::int64_t batch = x.size(0), frames = x.size(2);
   torch::Tensor h = torch::zeros({batch, hidden, x.size(3), x.size(4)}, x.options());

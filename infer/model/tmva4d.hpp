@@ -54,6 +54,8 @@ inline constexpr std::array<RadarView, 5> kRadarViews = {RadarView::kEA, RadarVi
 const char* view_prefix(RadarView view);
 // Input height and width of a view: EA 128×128; RA, DA 256×128; ER, ED 128×256.
 std::array<std::int64_t, 2> view_size(RadarView view);
+// A tensor's sizes as "(1, 5, 128, 128)", for the messages that name a wrong input.
+std::string tensor_shape_text(const torch::Tensor& t);
 
 // Conv2d(bias) → BatchNorm2d → LeakyReLU(0.01), as `block`.
 struct ConvBlockImpl : torch::nn::Module {

@@ -177,7 +177,10 @@ RunState restored_state(const json& training, const std::string& file) {
       state.best_decision = training.value("best_decision", json());
     }
     if (training.at("mean_dice").is_number()) {
-      state.last_score = ValidationScore{training.at("mean_dice").get<double>(), training.at("person_dice").get<double>()};
+      ValidationScore last;
+      last.mean_dice = training.at("mean_dice").get<double>();
+      last.person_dice = training.at("person_dice").get<double>();
+      state.last_score = last;
     }
     if (state.step < 0) throw std::invalid_argument("step");
     return state;

@@ -154,7 +154,9 @@ void AcceptanceRun::check_person_dice_on_the_training_set() const {
   std::printf("[ acceptance ] person Dice on Train %.4f (IoU %.4f, precision %.4f, recall %.4f) after %.1f s of CPU time\n",
               dice, metrics.at("person").at("iou").get<double>(), metrics.at("person").at("precision").get<double>(),
               metrics.at("person").at("recall").get<double>(), cpu_s_);
-  if (kFullTraining) EXPECT_GE(dice, 0.9) << eval.out;
+  if (kFullTraining) {
+    EXPECT_GE(dice, 0.9) << eval.out;
+  }
   EXPECT_EQ(metrics.at("frames"), 18);
 }
 
