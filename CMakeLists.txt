@@ -32,6 +32,21 @@ if(RADAR4D_SANITIZE)
   # 1068 s against 1413 s earlier that day, and its tests about as long (2125 s of test time
   # against 2174 s; the simulator's up to 45 % slower, LibTorch's faster).
   add_compile_options(-O1)
+  # A unity build (CMake merges each target's sources into batches of 8): under the sanitizers a
+  # unit's time is mostly code generation for the templates it instantiates (fmt, nlohmann::json,
+  # CLI11, TBB), which a batch instantiates once. Measured on 2026-12-25: the sanitized build took
+  # 424 s against 508 s, the radar4d program's sources 113 s of compiler time against 256 s one
+  # by one (424 s includes lld's links, below). The main build keeps compiling each source on its
+  # own, so a source that needs an include it lacks still fails there.
+  set(CMAKE_UNITY_BUILD ON)
+endif()
+# lld where it is installed (scripts/setup.sh installs it): on 2026-12-25 the sanitized build's
+# programs and the networks module linked in 9 s against 32 s with GNU ld, the main build's in 8 s
+# against 19 s.
+include(CheckLinkerFlag)
+check_linker_flag(CXX -fuse-ld=lld RADAR4D_HAVE_LLD)
+if(RADAR4D_HAVE_LLD)
+  add_link_options(-fuse-ld=lld)
 endif()
 # GCC 12 reports false -Wrestrict overlaps in std::string concatenation (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -17,7 +17,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-torch
   slurm-wlm munge
-  clang-14 libclang-rt-14-dev
+  clang-14 libclang-rt-14-dev lld
   librosbag-dev libsensor-msgs-dev libgeometry-msgs-dev libtf2-msgs-dev libroscpp-dev python3-rosbag
 )
 
