@@ -12,9 +12,17 @@ namespace radar4d::testing {
 namespace {
 
 const fs::path kScene = fs::path(RADAR4D_SOURCE_DIR) / "scenes" / "yard_demo.yaml";
+// Sanitized (RADAR4D_SANITIZE), where a frame of this scene takes about 2 s, three frames: the
+// same paths (the first frame, and frames that follow one) for memory errors; the main build
+// compares six.
+#ifdef RADAR4D_SANITIZED_TESTS
+constexpr int kFrames = 3;
+#else
+constexpr int kFrames = 6;
+#endif
 
 void simulate(const fs::path& out, const std::string& flags) {
-  const CommandResult r = run_radar4d("simulate " + quote(kScene) + " --out " + quote(out) + " --frames 6 " + flags);
+  const CommandResult r = run_radar4d("simulate " + quote(kScene) + " --out " + quote(out) + " --frames " + std::to_string(kFrames) + " " + flags);
   ASSERT_EQ(r.exit_code, 0) << "flags: " << flags << "\n" << r.err;
 }
 
@@ -35,13 +43,13 @@ TEST(Determinism, ThreadCountAndRepeatGiveIdenticalBytes) {
   const auto t2a = read_tree(tmp / "t2a");
   const auto t2b = read_tree(tmp / "t2b");
 
-  // The expected layout: six frame folders, each with radar.pcd, camera.png, thermal.png,
+  // The expected layout: a folder per frame, each with radar.pcd, camera.png, thermal.png,
   // labels.png and frame.json, and scene.yaml and calibration.yaml.
-  ASSERT_EQ(t1.size(), 6u * 5 + 2);
+  ASSERT_EQ(t1.size(), kFrames * 5u + 2);
   EXPECT_TRUE(t1.count("scene.yaml"));
   EXPECT_TRUE(t1.count("calibration.yaml"));
   long total_points = 0;
-  for (int f = 0; f < 6; ++f) {
+  for (int f = 0; f < kFrames; ++f) {
     char folder[32];
     std::snprintf(folder, sizeof folder, "frames/%06d/", f);
     ASSERT_TRUE(t1.count(std::string(folder) + "radar.pcd")) << folder;
@@ -53,7 +61,7 @@ TEST(Determinism, ThreadCountAndRepeatGiveIdenticalBytes) {
     EXPECT_GT(points, 0) << folder << "radar.pcd has no points";
     total_points += std::max(points, 0L);
   }
-  EXPECT_GT(total_points, 100);
+  EXPECT_GT(total_points, 100 * kFrames / 6);
 
   for (const auto* other : {&t2a, &t2b}) {
     std::vector<std::string> names1, names2;
@@ -74,7 +82,7 @@ TEST(Determinism, SeedChangesRadarOutput) {
   simulate(tmp / "seed8", "--threads 2 --seed 8");
   simulate(tmp / "seed8b", "--threads 1 --seed 8");
   int differing = 0;
-  for (int f = 0; f < 6; ++f) {
+  for (int f = 0; f < kFrames; ++f) {
     char file[48];
     std::snprintf(file, sizeof file, "frames/%06d/radar.pcd", f);
     const std::string a = read_bytes(tmp / "default" / file);
@@ -82,7 +90,7 @@ TEST(Determinism, SeedChangesRadarOutput) {
     if (a != b) ++differing;
     EXPECT_TRUE(b == read_bytes(tmp / "seed8b" / file)) << file << ": --seed 8 is not reproducible";
   }
-  EXPECT_EQ(differing, 6) << "--seed 8 must change the radar output of every frame";
+  EXPECT_EQ(differing, kFrames) << "--seed 8 must change the radar output of every frame";
   // The seed is recorded in the resolved scene.
   EXPECT_NE(read_bytes(tmp / "seed8" / "scene.yaml").find("\nseed: 8\n"), std::string::npos);
   EXPECT_NE(read_bytes(tmp / "default" / "scene.yaml").find("\nseed: 7\n"), std::string::npos);

@@ -34,16 +34,20 @@ const fs::path kThresholdPeer = fs::path(RADAR4D_SOURCE_DIR) / "tests/app/thresh
 // not asserted: tests never assert timings.
 //
 // The sanitized build (RADAR4D_SANITIZE) runs these commands to find memory errors and undefined
-// behaviour, not to measure how well 14 epochs train: there it trains 2 epochs (the same code,
-// 18 steps instead of 126, validating every 9) and leaves the Dice bound to the main build.
+// behaviour, not to measure how well 14 epochs train: there it trains 2 epochs on 8 frames (the
+// same code, 6 steps instead of 126, validating every 3) and leaves the Dice bound to the main
+// build.
 #ifdef RADAR4D_SANITIZED_TESTS
 constexpr bool kFullTraining = false;
+constexpr int kDataFrames = 8;
 #else
 constexpr bool kFullTraining = true;
+constexpr int kDataFrames = 20;
 #endif
+constexpr int kDataSamples = kDataFrames - 2;  // T = 3: each sample needs two earlier frames
 const std::string kAcceptanceOptions =
     std::string("--model tmva4d-cnn-3 --width 0.125 --batch 2 --lr 1e-2 --lr-decay 0.8 --lr-decay-epochs 2 ") +
-    "--loss wce_w10sdice --flips none --seed 1 --threads 1 " + (kFullTraining ? "--epochs 14 --val-every 42" : "--epochs 2 --val-every 9");
+    "--loss wce_w10sdice --flips none --seed 1 --threads 1 " + (kFullTraining ? "--epochs 14 --val-every 42" : "--epochs 2 --val-every 3");
 // A few steps of a small run, for the determinism, resume and option tests.
 std::string short_options(const std::string& learning_rate = "1e-3") {
   return "--model tmva4d-cnn-3 --width 0.0625 --batch 2 --seed 5 --threads 1 --lr " + learning_rate;
@@ -58,12 +62,12 @@ double children_cpu_seconds() {
 
 nlohmann::json read_json(const fs::path& file) { return nlohmann::json::parse(read_text(file)); }
 
-// `data`: one scene of 20 frames (18 samples at T = 3), all Train. `mixed`: two scenes of 5
-// frames (3 samples each) with different environment tags, all Train, for the breakdown by tag
-// and the short runs.
+// `data`: one scene of 20 frames (18 samples at T = 3; 8 frames sanitized), all Train. `mixed`:
+// two scenes of 5 frames (3 samples each) with different environment tags, all Train, for the
+// breakdown by tag and the short runs.
 CommandResult generate_data(const fs::path& out) {
   return run_radar4d("generate " + quote(kScenes / "tent_dust_stand_clear.yaml") +
-                         " --frames 20 --split-ratios 1,0,0 --threads 2 --out " + quote(out),
+                         " --frames " + std::to_string(kDataFrames) + " --split-ratios 1,0,0 --threads 2 --out " + quote(out),
                      300);
 }
 CommandResult generate_mixed(const fs::path& out) {
@@ -85,7 +89,7 @@ class AcceptanceRun : public ::testing::Test {
     const double cpu_before = children_cpu_seconds();
     trained_ = run_radar4d("train " + quote(data_dir()) + " " + kAcceptanceOptions + " --out " + quote(run_dir()), 900);
     cpu_s_ = children_cpu_seconds() - cpu_before;
-    std::printf("[ acceptance ] radar4d train (tmva4d-cnn-3, width 0.125, 20 frames): %.1f s of CPU time\n", cpu_s_);
+    std::printf("[ acceptance ] radar4d train (tmva4d-cnn-3, width 0.125, %d frames): %.1f s of CPU time\n", kDataFrames, cpu_s_);
     ASSERT_EQ(trained_.exit_code, 0) << trained_.err;
   }
   fs::path data_dir() const { return tmp_ / "data"; }
@@ -143,7 +147,7 @@ void AcceptanceRun::check_person_dice_on_the_training_set() const {
   const nlohmann::json summary = read_json(run_dir() / "summary.json");
   EXPECT_EQ(summary.at("validation_split"), "Train") << "the dataset has no Validation sequence";
   EXPECT_THAT(trained_.err, HasSubstr("validating on the Train split"));
-  EXPECT_EQ(summary.at("train_samples"), 18) << "20 frames, T = 3";
+  EXPECT_EQ(summary.at("train_samples"), kDataSamples) << kDataFrames << " frames, T = 3";
 
   const fs::path metrics_file = tmp_.path() / "metrics-train.json";
   const CommandResult eval = run_radar4d("eval " + quote(data_dir()) + " --checkpoint " + quote(checkpoint()) +
@@ -157,7 +161,7 @@ void AcceptanceRun::check_person_dice_on_the_training_set() const {
   if (kFullTraining) {
     EXPECT_GE(dice, 0.9) << eval.out;
   }
-  EXPECT_EQ(metrics.at("frames"), 18);
+  EXPECT_EQ(metrics.at("frames"), kDataSamples);
 }
 
 void AcceptanceRun::check_eval_table_and_tags() const {
@@ -231,14 +235,14 @@ void AcceptanceRun::check_infer_on_the_dataset() const {
       run_radar4d("infer " + quote(data_dir()) + " --checkpoint " + quote(checkpoint()) + " --threads 1 --out " + quote(out));
   ASSERT_EQ(infer.exit_code, 0) << infer.err;
   const std::vector<std::string> files = list_tree(out);
-  EXPECT_EQ(files.size(), 36u) << "18 samples, two files each";
+  EXPECT_EQ(files.size(), 2u * kDataSamples) << kDataSamples << " samples, two files each";
   EXPECT_TRUE(fs::is_regular_file(out / "tent_dust_stand_clear" / "000002.mask.png"));
   EXPECT_FALSE(fs::exists(out / "tent_dust_stand_clear" / "000001.mask.png")) << "frame 1 has one predecessor only";
   // The masks are the checkpoint's decision: person above its threshold.
   const CommandResult check = run_command(std::string(RADAR4D_PYTHON) + " " + quote(kPredictionChecker) + " " + quote(out) +
                                           " " + person_threshold_text());
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
-  EXPECT_THAT(check.out, HasSubstr("ok 18 predictions"));
+  EXPECT_THAT(check.out, HasSubstr("ok " + std::to_string(kDataSamples) + " predictions"));
 }
 
 void AcceptanceRun::check_infer_on_simulate_output() const {
