@@ -75,8 +75,9 @@ shipped="$stops/step$best_step.ckpt"
 mkdir -p "$dest"
 cp "$shipped" "$dest/model.ckpt"
 cp "$work/run/log.csv" "$work/run/curves.png" "$work/metrics-test.json" "$work/eval-test.txt" "$stops/scores.txt" "$dest/"
-# train records the dataset's canonical path and run the scene's: the copies name them relative to
-# the repository, so that the committed files hold no path of the machine they were made on.
+# train records the dataset as it was named here (relative to the repository, as are the checkpoint
+# stops), and run the scene's canonical path: the copies name it relative to the repository, so that
+# the committed files hold no path of the machine they were made on.
 relative() { sed "s|\"$PWD/|\"|g" "$1" >"$2"; }
 relative "$work/run/summary.json" "$dest/summary.json"
 "$radar4d" run --checkpoint "$dest/model.ckpt" --threads 2 --out "$work/demo"

@@ -32,6 +32,11 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+// The dataset as the command line named it (relative to the folder train ran in, if it was
+// relative), so that a checkpoint or summary shipped from a work folder does not record the
+// absolute path of the machine it was trained on.
+std::string dataset_as_given(const fs::path& root) { return root.lexically_normal().generic_string(); }
+
 constexpr const char* kBestCheckpoint = "best.ckpt";
 constexpr const char* kLastCheckpoint = "last.ckpt";
 constexpr const char* kOptimizerState = "last.optimizer.pt";
@@ -385,7 +390,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
   };
   auto checkpoint_meta = [&](const std::optional<ValidationScore>& score) {
     json training = {{"config", config},
-                     {"dataset", fs::weakly_canonical(dataset.root).string()},
+                     {"dataset", dataset_as_given(dataset.root)},
                      {"validation_split", validation_split},
                      {"step", state.step},
                      {"epoch", (state.step + steps_per_epoch - 1) / steps_per_epoch},  // of the last step, 1-based
@@ -498,7 +503,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
                     {"width", request.width},
                     {"frames", frames},
                     {"loss", std::string(to_string(*loss_kind))},
-                    {"dataset", fs::weakly_canonical(dataset.root).string()},
+                    {"dataset", dataset_as_given(dataset.root)},
                     {"realization", realization.empty() ? json(nullptr) : json(realization)},
                     {"train_samples", train_samples.size()},
                     {"validation_samples", validation_samples.size()},

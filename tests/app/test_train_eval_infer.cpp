@@ -379,11 +379,20 @@ TempDir* ShortRuns::tmp_ = nullptr;
 CommandResult* ShortRuns::generated_ = nullptr;
 
 TEST_F(ShortRuns, TheSameSeedGivesTheSameBytesAndAResumedRunEndsWhereTheUninterruptedOneDoes) {
-  const std::string common = "train " + quote(mixed()) + " " + short_options() + " --val-every 2";
+  // Every run names the dataset and its output relative to the folder it runs in: the checkpoints
+  // and summary record the dataset as given, not the absolute path of this machine.
+  auto train = [](const std::string& options) {
+    return run_command("cd " + quote(tmp_->path()) + " && timeout -k 5 300 " + quote(RADAR4D_BINARY) +
+                       " train mixed " + short_options() + " --val-every 2 " + options);
+  };
   const fs::path a = tmp_->path() / "det-a", b = tmp_->path() / "det-b", resumed = tmp_->path() / "det-resumed";
-  const CommandResult run_a = run_radar4d(common + " --max-steps 4 --out " + quote(a), 300);
+  const CommandResult run_a = train("--max-steps 4 --out det-a");
   ASSERT_EQ(run_a.exit_code, 0) << run_a.err;
-  const CommandResult run_b = run_radar4d(common + " --max-steps 4 --out " + quote(b), 300);
+  EXPECT_EQ(read_json(a / "summary.json").at("dataset"), "mixed/Dataset4d");
+  const CommandResult shown = run_radar4d("models show " + quote(a / "best.ckpt"));
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  EXPECT_THAT(shown.out, HasSubstr("\"dataset\": \"mixed/Dataset4d\""));
+  const CommandResult run_b = train("--max-steps 4 --out det-b");
   ASSERT_EQ(run_b.exit_code, 0) << run_b.err;
   for (const char* file : {"log.csv", "best.ckpt", "last.ckpt"}) {
     EXPECT_TRUE(read_bytes(a / file) == read_bytes(b / file)) << file << " differs between two runs with one seed";
@@ -391,12 +400,12 @@ TEST_F(ShortRuns, TheSameSeedGivesTheSameBytesAndAResumedRunEndsWhereTheUninterr
   EXPECT_EQ(split_lines(read_text(a / "log.csv")).size(), 5u) << read_text(a / "log.csv");
 
   // Two steps, then --resume to four: the same log and checkpoints as the four-step run.
-  const CommandResult first = run_radar4d(common + " --max-steps 2 --out " + quote(resumed), 300);
+  const CommandResult first = train("--max-steps 2 --out det-resumed");
   ASSERT_EQ(first.exit_code, 0) << first.err;
-  const CommandResult again = run_radar4d(common + " --max-steps 2 --out " + quote(resumed), 300);
+  const CommandResult again = train("--max-steps 2 --out det-resumed");
   EXPECT_EQ(again.exit_code, 2) << "an occupied run folder needs --resume";
   EXPECT_THAT(again.err, HasSubstr("--resume"));
-  const CommandResult rest = run_radar4d(common + " --max-steps 4 --resume --out " + quote(resumed), 300);
+  const CommandResult rest = train("--max-steps 4 --resume --out det-resumed");
   ASSERT_EQ(rest.exit_code, 0) << rest.err;
   EXPECT_EQ(read_json(resumed / "summary.json").at("resumed_from_step"), 2);
   for (const char* file : {"log.csv", "best.ckpt", "last.ckpt"}) {
