@@ -20,6 +20,7 @@
 
 #include "app/progress.hpp"
 #include "core/error.hpp"
+#include "core/stopwatch.hpp"
 #include "core/atomic_file.hpp"
 #include "core/frame_naming.hpp"
 #include "core/random.hpp"

@@ -9,11 +9,6 @@
 
 namespace radar4d::app {
 
-// Seconds from `start` to now, for the per-stage timings that runs report.
-inline double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 class Progress {
  public:
   Progress(std::string what, size_t total, std::string unit);

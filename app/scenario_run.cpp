@@ -14,6 +14,7 @@
 #include "app/simulation_output.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/stopwatch.hpp"
 #include "core/frame_naming.hpp"
 #include "infer/dataset/dataset4d.hpp"
 #include "infer/dataset/npy.hpp"

@@ -15,6 +15,7 @@
 #include "core/frame_naming.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/stopwatch.hpp"
 #include "infer/io/calibration_file.hpp"
 #include "infer/io/image_png.hpp"
 #include "infer/io/label_png.hpp"

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/random.hpp"
+#include "core/stopwatch.hpp"
 #include "core/rotation.hpp"
 #include "sim/camera/camera_images.hpp"
 #include "sim/camera/label_camera.hpp"
@@ -17,10 +18,6 @@ namespace radar4d::sim {
 namespace {
 
 constexpr size_t kEchoBlock = 1024;
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 CameraCalibration camera_of(const CameraSpec& spec) {
   CameraCalibration c;

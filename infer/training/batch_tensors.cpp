@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "core/error.hpp"
+#include "core/stopwatch.hpp"
 #include "infer/metrics/decision_threshold.hpp"
 #include "infer/model/inference_net.hpp"
 
@@ -77,7 +78,7 @@ double for_each_prediction(Tmva4dNet& net, const Dataset4dIndex& dataset, std::s
     const auto started = std::chrono::steady_clock::now();
     const torch::Tensor logits = folded ? folded->forward(inputs[0], inputs[1], inputs[2], inputs[3], inputs[4])
                                         : forward(net, inputs).to(torch::kCPU);
-    network_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    network_seconds += seconds_since(started);
     consume(batch, logits);
   }
   net->train(was_training);

@@ -16,6 +16,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/stopwatch.hpp"
 #include "infer/dataset/dataset4d.hpp"
 #include "infer/metrics/decision_threshold.hpp"
 #include "infer/metrics/segmentation_metrics.hpp"
@@ -491,7 +492,7 @@ TrainResult train_tmva4d(const TrainRequest& request) {
   }
   log_out.close();
   if (!log_out) throw std::runtime_error("cannot write " + log_file.string());
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double seconds = seconds_since(started);
   const bool curves = write_curves(run_dir / kCurvesFile, log);
 
   TrainResult result;
