@@ -37,7 +37,8 @@ if(RADAR4D_SANITIZE)
   # CLI11, TBB), which a batch instantiates once. Measured on 2026-12-25: the sanitized build took
   # 424 s against 508 s, the radar4d program's sources 113 s of compiler time against 256 s one
   # by one (424 s includes lld's links, below). The main build keeps compiling each source on its
-  # own, so a source that needs an include it lacks still fails there.
+  # own (except the radar4d program's: app/CMakeLists.txt), so a source that needs an include it
+  # lacks still fails there.
   set(CMAKE_UNITY_BUILD ON)
 endif()
 # lld where it is installed (scripts/setup.sh installs it): on 2026-12-25 the sanitized build's

@@ -72,6 +72,14 @@ endif()
 # nlohmann::json (with Eigen and OpenCV's core, through sim/ and render/, above). Measured on
 # run_command.cpp: 14.4 s against 16.7 s (the rest of a unit's time is code generation).
 target_precompile_headers(radar4d PRIVATE <CLI/CLI.hpp> <spdlog/spdlog.h> <nlohmann/json.hpp> <filesystem> <string> <vector>)
+# The commands are compiled eight sources to a unit in every build (the sanitized build compiles
+# the whole project so: CMakeLists.txt). Each source that includes CLI11 generates its option,
+# formatter and config classes again (3.4 s of a 5.1 s -O3 compile of a source holding only
+# <CLI/CLI.hpp>), and each instantiates fmt and nlohmann::json templates again; measured on
+# 2026-12-25 for the main build, this program's 24 sources took 169 s (295 s of compiler time)
+# one by one, and 72 s (104 s) as three units. Every header is still compiled on its own by the
+# header check (tests/CMakeLists.txt).
+set_target_properties(radar4d PROPERTIES UNITY_BUILD ON)
 # The binary sits at the top of the build tree, where the README and the tests call it.
 set_target_properties(radar4d PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # models, train, eval and infer load the networks module at run time.
