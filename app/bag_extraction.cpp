@@ -1,5 +1,7 @@
 #include "app/bag_extraction.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 

@@ -17,8 +17,6 @@
 // and renamed into place.
 #pragma once
 
-#include <CLI/CLI.hpp>
-
 #include <cstddef>
 #include <filesystem>
 #include <functional>
@@ -26,6 +24,10 @@
 #include <vector>
 
 #include "app/bag_layout.hpp"
+
+namespace CLI {
+class App;  // <CLI/CLI.hpp>, which the sources that add the options include
+}  // namespace CLI
 
 namespace radar4d::app {
 

@@ -1,5 +1,7 @@
 #include "app/run_options.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <spdlog/spdlog.h>
 
 #include <exception>

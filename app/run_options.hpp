@@ -2,13 +2,15 @@
 // network module's reports shown as a progress bar and warnings.
 #pragma once
 
-#include <CLI/CLI.hpp>
-
 #include <optional>
 #include <string>
 
 #include "app/progress.hpp"
 #include "infer/model/network_module.hpp"
+
+namespace CLI {
+class App;  // <CLI/CLI.hpp>, which the sources that add the options include
+}  // namespace CLI
 
 namespace radar4d::app {
 

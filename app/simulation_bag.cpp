@@ -1,5 +1,7 @@
 #include "app/simulation_bag.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <bit>
 #include <cmath>
 #include <cstring>

@@ -15,8 +15,6 @@
 // → thermal_optical_frame, base_link → camera_link → camera_optical_frame.
 #pragma once
 
-#include <CLI/CLI.hpp>
-
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -29,6 +27,10 @@
 #include "core/image.hpp"
 #include "core/label_image.hpp"
 #include "core/radar_point.hpp"
+
+namespace CLI {
+class App;  // <CLI/CLI.hpp>, which the sources that add the options include
+}  // namespace CLI
 
 namespace radar4d::app {
 
