@@ -98,6 +98,7 @@ using FramePtr = std::unique_ptr<LiveFrame>;
 struct ViewerJob {
   int index = 0;
   Clock::time_point due;
+  std::vector<RadarPoint> points;  // what perception simulated: the viewer draws them, not casts them again
   std::optional<std::vector<std::uint8_t>> predicted;
 };
 
@@ -201,8 +202,8 @@ LiveResult run_live_scenario(const LiveRequest& live) {
                      "measure them first; run without --live");
   }
   // Perception simulates the radar and the ground truth; the viewer has its own simulator, whose
-  // world it poses for the frame it shows (frames are deterministic in the seed and the frame
-  // number, so both see the same points).
+  // world it poses for the frame it shows (its people and ego pose, for the images and the boxes)
+  // and draws perception's points of that frame.
   sim::SimulatorOptions sim_options;
   sim_options.seed = request.seed;
   sim::Simulator simulator(scene, sim_options);
@@ -307,7 +308,7 @@ LiveResult run_live_scenario(const LiveRequest& live) {
                                  infer::kMaskSize, png);
           shown_mask = std::move(frame.predicted->mask);
         }
-        latest.publish({frame.index, frame.due, std::move(shown_mask)});
+        latest.publish({frame.index, frame.due, std::move(frame.points), std::move(shown_mask)});
       }
       latest.finish();
     } catch (...) {
@@ -326,7 +327,9 @@ LiveResult run_live_scenario(const LiveRequest& live) {
         const Clock::time_point began = Clock::now();
         std::optional<render::FrameData> data;
         one_thread.execute([&] {
-          const sim::SimulatedFrame posed = viewer_simulator.simulate(job->index);
+          // The world posed for the frame, without its radar: the points are perception's.
+          sim::SimulatedFrame posed = viewer_simulator.pose(job->index);
+          posed.radar.points = std::move(job->points);
           std::optional<cv::Mat1b> mask;
           LabelImage labels;  // the strip shows the ground truth only where there is no prediction
           if (job->predicted) {

@@ -10,8 +10,8 @@
 // rate and the perception latency (due time to mask) show. A third thread, the viewer, lowered
 // in priority, shows the newest perceived frame whenever it is free, as a display would: it
 // simulates the camera and thermal images of that frame (in a real rig the cameras deliver them;
-// here they are part of the picture only) and renders the figure1 strip (camera, thermal,
-// radar, prediction); frames that arrive while it is busy are skipped, except the last, which is
+// here they are part of the picture only; the radar points are perception's, not cast again)
+// and renders the figure1 strip (camera, thermal, radar, prediction); frames that arrive while it is busy are skipped, except the last, which is
 // always shown. Writes OUT/live.json (rates and per-stage latency), OUT/metrics.json (as run),
 // OUT/strip.png (the last frame's figure1) and OUT/masks/<frame>.png (person 255).
 #pragma once

@@ -87,23 +87,27 @@ TemperatureImage Simulator::thermal_image(const SimulatedFrame& frame) const {
                               static_cast<std::uint64_t>(frame.radar.frame_index), {}, scene_.particles);
 }
 
-SimulatedFrame Simulator::simulate(int frame) {
-  using clock = std::chrono::steady_clock;
+SimulatedFrame Simulator::pose(int frame) {
+  const auto start = std::chrono::steady_clock::now();
   SimulatedFrame out;
   const double t_s = scene_.frame_time_s(frame);
-  const RadarParams& params = model_.params();
   out.radar.frame_index = frame;
   out.radar.time_s = t_s;
   out.ego = ego_state(t_s);
   out.world_from_radar = out.ego.world_from_body * calibration_.body_from_radar;
   out.radar_velocity_mps = out.ego.velocity_of(calibration_.body_from_radar.translation());
-
-  auto start = clock::now();
   world_.pose(t_s);
   posed_time_s_ = t_s;
   out.timings.pose_s = seconds_since(start);
+  return out;
+}
 
-  start = clock::now();
+SimulatedFrame Simulator::simulate(int frame) {
+  using clock = std::chrono::steady_clock;
+  SimulatedFrame out = pose(frame);
+  const RadarParams& params = model_.params();
+
+  auto start = clock::now();
   const Eigen::Isometry3d radar_from_world = out.world_from_radar.inverse();
   std::vector<AngularBox> boxes;
   for (size_t i = 0; i < world_.person_count(); ++i) {

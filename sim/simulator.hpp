@@ -52,6 +52,11 @@ class Simulator {
 
   // Deterministic in (scene, seed, frame); frames may be simulated in any order.
   SimulatedFrame simulate(int frame);
+  // The world posed for `frame` as simulate() poses it (ego state, radar pose and velocity, the
+  // people), without the radar: its RadarFrame has no points, its ray and detection counts are 0.
+  // For consumers that have the frame's points already and want its images (thermal_labels,
+  // camera_image and thermal_image accept the result).
+  SimulatedFrame pose(int frame);
 
   // The thermal camera's person-id image (labels.png) of `frame`, ray cast through the world as
   // simulate() posed it. std::logic_error unless `frame` is the last frame simulated.

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
+#include <cstring>
 #include <regex>
 
 #include "infer/io/png_codec.hpp"
@@ -218,6 +219,25 @@ TEST_F(RunCommand, LiveRunPredictsWhatRunPredictsAndReportsEachStage) {
   }
   EXPECT_EQ(read_bytes(out / "strip.png").substr(1, 3), "PNG");
   EXPECT_FALSE(fs::exists(out / "frames")) << "a live run writes no frame folders";
+
+  // The viewer's strip of the last frame is `render`'s figure1 of the file-based run's frame 5 in
+  // its camera, radar and prediction panels (the viewer draws perception's points, posing its own
+  // world for the images). The thermal panel is left out: the run's is read back from
+  // thermal.png, whose counts are 0.01 K, the viewer's from the temperatures themselves.
+  ASSERT_EQ(run_radar4d("render " + quote(reference) + " --frames 5 --out " + quote(tmp / "frame5.png")).exit_code, 0);
+  const Rgb8Image shown = infer::read_rgb8_png_pixels(out / "strip.png", "live strip");
+  const Rgb8Image rendered = infer::read_rgb8_png_pixels(tmp / "frame5.png", "rendered strip");
+  ASSERT_EQ(shown.width_px, rendered.width_px);
+  ASSERT_EQ(shown.height_px, rendered.height_px);
+  const int panel_px = shown.width_px / 4;  // camera | thermal | radar | prediction
+  int differing = 0;
+  for (int y = 0; y < shown.height_px; ++y)
+    for (int x = 0; x < shown.width_px; ++x) {
+      if (x >= panel_px && x < 2 * panel_px) continue;
+      const std::size_t at = 3 * (static_cast<std::size_t>(y) * shown.width_px + x);
+      differing += std::memcmp(&shown.rgb[at], &rendered.rgb[at], 3) != 0;
+    }
+  EXPECT_EQ(differing, 0) << "pixels of the camera, radar and prediction panels";
 
   // T = 3: frames 2-5 predicted, each mask the pixels of the file-based run's.
   for (int frame = 0; frame < 6; ++frame) {
