@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <memory>
 #include <opencv2/core.hpp>
-#include <optional>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -93,14 +92,14 @@ fs::path check_output_name(const std::string& out) {
 int run_render(const RenderOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const fs::path out = check_output_name(options.out);
-  const std::optional<std::vector<int>> frames =
-      options.frames.empty() ? std::nullopt : std::optional<std::vector<int>>(parse_frame_list(options.frames));
+  // The frames --frames lists (never none when it is given), else each input's first frame.
+  const std::vector<int> listed = options.frames.empty() ? std::vector<int>{} : parse_frame_list(options.frames);
 
   // Every frame is read and checked before the GL context is made.
   std::vector<render::FrameData> data;
   for (const std::string& input : options.inputs) {
-    if (frames) {
-      for (int f : *frames) data.push_back(render::read_frame(input, f));
+    if (!listed.empty()) {
+      for (int f : listed) data.push_back(render::read_frame(input, f));
     } else {
       const std::vector<int> available = render::frames_in(input);
       if (available.empty()) throw InputError(input, 0, "has no frames (expected frames/<000000>/)");
