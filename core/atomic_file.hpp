@@ -17,7 +17,12 @@ namespace radar4d {
 
 // The temporary name used while `target` is being written.
 inline std::filesystem::path temporary_path_for(const std::filesystem::path& target) {
-  return target.parent_path() / ("." + target.filename().string() + ".tmp");
+  // Appended, not "." + name + ".tmp": GCC 12 at -O3 warned of a memcpy bound beyond the
+  // largest object size in operator+(const char*, std::string&&) (a false positive).
+  std::string name = ".";
+  name += target.filename().string();
+  name += ".tmp";
+  return target.parent_path() / name;
 }
 
 // True for a name of that form (".<name>.tmp", also with a process's own suffix such as
