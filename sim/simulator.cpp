@@ -8,8 +8,8 @@
 #include <string>
 
 #include "core/random.hpp"
-#include "core/stopwatch.hpp"
 #include "core/rotation.hpp"
+#include "core/stopwatch.hpp"
 #include "sim/camera/camera_images.hpp"
 #include "sim/camera/label_camera.hpp"
 #include "sim/radar/ray_grid.hpp"

@@ -15,7 +15,7 @@ const fs::path kGolden = fs::path(RADAR4D_SOURCE_DIR) / "tests" / "golden";
 
 // `radar4d <args>` with environment assignments in front ("CI=true", "-u CI").
 CommandResult run_with_env(const std::string& env, const std::string& args) {
-  return run_command("env " + env + " timeout -k 5 300 " + quote(RADAR4D_BINARY) + " " + args);
+  return run_command("env " + env + " " + radar4d_command(args, 300));
 }
 
 // A cases folder holding a copy of one committed case (case.yaml and its scene files), without

@@ -382,8 +382,7 @@ TEST_F(ShortRuns, TheSameSeedGivesTheSameBytesAndAResumedRunEndsWhereTheUninterr
   // Every run names the dataset and its output relative to the folder it runs in: the checkpoints
   // and summary record the dataset as given, not the absolute path of this machine.
   auto train = [](const std::string& options) {
-    return run_command("cd " + quote(tmp_->path()) + " && timeout -k 5 300 " + quote(RADAR4D_BINARY) +
-                       " train mixed " + short_options() + " --val-every 2 " + options);
+    return run_radar4d_in(tmp_->path(), "train mixed " + short_options() + " --val-every 2 " + options, 300);
   };
   const fs::path a = tmp_->path() / "det-a", b = tmp_->path() / "det-b", resumed = tmp_->path() / "det-resumed";
   const CommandResult run_a = train("--max-steps 4 --out det-a");

@@ -17,10 +17,19 @@
 
 namespace radar4d::testing {
 
-// Runs `radar4d <args>` (args already quoted as the shell needs) under a time limit, so a hang
-// fails the test (exit code 124) instead of blocking the suite.
+// The shell command that runs `radar4d <args>` (args already quoted as the shell needs) under a
+// time limit, so a hang fails the test (exit code 124) instead of blocking the suite.
+inline std::string radar4d_command(const std::string& args, int timeout_s = 120) {
+  return "timeout -k 5 " + std::to_string(timeout_s) + " " + quote(RADAR4D_BINARY) + " " + args;
+}
+
 inline CommandResult run_radar4d(const std::string& args, int timeout_s = 120) {
-  return run_command("timeout -k 5 " + std::to_string(timeout_s) + " " + quote(RADAR4D_BINARY) + " " + args);
+  return run_command(radar4d_command(args, timeout_s));
+}
+
+// The same from another working folder, for commands that name their files relative to it.
+inline CommandResult run_radar4d_in(const fs::path& working_folder, const std::string& args, int timeout_s = 120) {
+  return run_command("cd " + quote(working_folder) + " && " + radar4d_command(args, timeout_s));
 }
 
 inline std::string read_bytes(const fs::path& file) {
