@@ -193,9 +193,10 @@ struct RawViews {
 // The binning runs in two steps: first every point's five cell indices (into RawViews::cells,
 // the view's trash cell for a skipped point) and its value, vectorized; then the cell updates,
 // view by view, in point order (so sums add in the spec's order). The split makes the updates
-// a short branch-free loop, and lets the two-thread path share the first step and split the
-// second by views. One view at a time because its cells then mostly stay in the L1 cache
-// (measured 14 µs for the five views of 5000 points, against 21 µs for all five per point).
+// a short branch-free loop, and lets the two-thread path split both steps by views (each task
+// computes and updates the cells of its own views). One view at a time because its cells then
+// mostly stay in the L1 cache (measured 14 µs for the five views of 5000 points, against 21 µs
+// for all five per point).
 struct PointCells {
   std::array<std::vector<std::int32_t>, 5> index;  // per view
   std::vector<double> value;
@@ -377,10 +378,19 @@ template <class F, bool kRcs>
   return out;
 }
 
+// Which views' cell indices a binning pass stores: all five (one thread), or those of one of the
+// two-thread path's view groups (EA, ER, ED; RA, DA), each computed by the thread that updates
+// them.
+enum class CellGroup { kAll, kElevationViews, kAzimuthViews };
+
+constexpr bool group_stores(CellGroup group, std::size_t view) {
+  return group == CellGroup::kAll || (group == CellGroup::kElevationViews) == (view < 3);
+}
+
 // Points [begin, end) through FloatBinning, W at a time; always inlined, so that it is
 // compiled for the instruction set of its caller (cells_sse2 or cells_avx2 below). Points near
-// a tie and the last < W points go to cells_scalar.
-template <int W, bool kRcs>
+// a tie and the last < W points go to cells_scalar (which stores all five views' cells).
+template <int W, bool kRcs, CellGroup kGroup>
 [[gnu::always_inline]] inline void cells_vector(const Binner& bn, const FloatBinning& fb,
                                                 const ProjectedPoint* __restrict p, std::size_t begin,
                                                 std::size_t end, PointCells& pc, double& largest) {
@@ -428,16 +438,20 @@ template <int W, bool kRcs>
       return __builtin_convertvector(keep ? index + static_cast<float>(kRawOffsets[view])
                                           : zero + static_cast<float>(kTrashOf[view]), I);
     };
-    const I c_ea = cell(ne * static_cast<float>(kAzimuthBins) + na, 0);
-    const I c_er = cell(ne * static_cast<float>(kRangeBins) + r, 1);
-    const I c_ed = cell(ne * static_cast<float>(kDopplerBins) + d, 2);
-    const I c_ra = cell(r * static_cast<float>(kAzimuthBins) + na, 3);
-    const I c_da = cell(d * static_cast<float>(kAzimuthBins) + na, 4);
-    std::memcpy(out_ea + i, &c_ea, sizeof c_ea);
-    std::memcpy(out_er + i, &c_er, sizeof c_er);
-    std::memcpy(out_ed + i, &c_ed, sizeof c_ed);
-    std::memcpy(out_ra + i, &c_ra, sizeof c_ra);
-    std::memcpy(out_da + i, &c_da, sizeof c_da);
+    if constexpr (group_stores(kGroup, 0)) {
+      const I c_ea = cell(ne * static_cast<float>(kAzimuthBins) + na, 0);
+      const I c_er = cell(ne * static_cast<float>(kRangeBins) + r, 1);
+      const I c_ed = cell(ne * static_cast<float>(kDopplerBins) + d, 2);
+      std::memcpy(out_ea + i, &c_ea, sizeof c_ea);
+      std::memcpy(out_er + i, &c_er, sizeof c_er);
+      std::memcpy(out_ed + i, &c_ed, sizeof c_ed);
+    }
+    if constexpr (group_stores(kGroup, 3)) {
+      const I c_ra = cell(r * static_cast<float>(kAzimuthBins) + na, 3);
+      const I c_da = cell(d * static_cast<float>(kAzimuthBins) + na, 4);
+      std::memcpy(out_ra + i, &c_ra, sizeof c_ra);
+      std::memcpy(out_da + i, &c_da, sizeof c_da);
+    }
     // The values in double as bin() computes them, four at a time (vector registers hold four).
     for (int k = 0; k < W; k += 4) {
       const F4 quarter = {x.value[k], x.value[k + 1], x.value[k + 2], x.value[k + 3]};
@@ -462,10 +476,27 @@ template <int W, bool kRcs>
 // and for AVX2 (eight), chosen at run time. Both compute the same bits (IEEE add, multiply,
 // compare and conversion, no FMA: the file is compiled with -ffp-contract=off and the AVX2
 // variant does not enable FMA), which are those of Binner::bin.
+// The kernel's six instances (power or RCS, three cell groups) for W lanes.
+template <int W>
+[[gnu::always_inline]] inline void cells_dispatch(const Binner& bn, const FloatBinning& fb, const ProjectedPoint* p,
+                                                  std::size_t begin, std::size_t end, PointCells& pc, double& largest,
+                                                  CellGroup group) {
+  switch (group) {
+    case CellGroup::kAll:
+      if (bn.rcs) return cells_vector<W, true, CellGroup::kAll>(bn, fb, p, begin, end, pc, largest);
+      return cells_vector<W, false, CellGroup::kAll>(bn, fb, p, begin, end, pc, largest);
+    case CellGroup::kElevationViews:
+      if (bn.rcs) return cells_vector<W, true, CellGroup::kElevationViews>(bn, fb, p, begin, end, pc, largest);
+      return cells_vector<W, false, CellGroup::kElevationViews>(bn, fb, p, begin, end, pc, largest);
+    case CellGroup::kAzimuthViews:
+      if (bn.rcs) return cells_vector<W, true, CellGroup::kAzimuthViews>(bn, fb, p, begin, end, pc, largest);
+      return cells_vector<W, false, CellGroup::kAzimuthViews>(bn, fb, p, begin, end, pc, largest);
+  }
+}
+
 void cells_sse2(const Binner& bn, const FloatBinning& fb, const ProjectedPoint* p, std::size_t begin, std::size_t end,
-                PointCells& pc, double& largest) {
-  if (bn.rcs) cells_vector<4, true>(bn, fb, p, begin, end, pc, largest);
-  else cells_vector<4, false>(bn, fb, p, begin, end, pc, largest);
+                PointCells& pc, double& largest, CellGroup group) {
+  cells_dispatch<4>(bn, fb, p, begin, end, pc, largest, group);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -474,9 +505,9 @@ std::atomic<bool> force_baseline{false};  // use_baseline_kernels_for_testing
 std::atomic<int> forced_phase{-1};         // use_horizontal_phase_for_testing
 
 __attribute__((target("avx2"))) void cells_avx2(const Binner& bn, const FloatBinning& fb, const ProjectedPoint* p,
-                                                 std::size_t begin, std::size_t end, PointCells& pc, double& largest) {
-  if (bn.rcs) cells_vector<8, true>(bn, fb, p, begin, end, pc, largest);
-  else cells_vector<8, false>(bn, fb, p, begin, end, pc, largest);
+                                                 std::size_t begin, std::size_t end, PointCells& pc, double& largest,
+                                                 CellGroup group) {
+  cells_dispatch<8>(bn, fb, p, begin, end, pc, largest, group);
 }
 
 bool have_avx2() {
@@ -485,15 +516,16 @@ bool have_avx2() {
 }
 #endif
 
-// The cells of points [begin, end); `largest` is raised to their largest kept value.
+// The cells of points [begin, end) (at least those of `group`'s views); `largest` is raised to
+// their largest kept value.
 void compute_cells(const Binner& binner, std::span<const ProjectedPoint> points, std::size_t begin, std::size_t end,
-                   PointCells& pc, double& largest) {
+                   PointCells& pc, double& largest, CellGroup group = CellGroup::kAll) {
   const FloatBinning fb(binner);
   if (!fb.usable) return cells_scalar(binner, points.data(), begin, end, pc, largest);
 #ifdef RADAR4D_HEATMAP_AVX2
-  if (have_avx2()) return cells_avx2(binner, fb, points.data(), begin, end, pc, largest);
+  if (have_avx2()) return cells_avx2(binner, fb, points.data(), begin, end, pc, largest, group);
 #endif
-  cells_sse2(binner, fb, points.data(), begin, end, pc, largest);
+  cells_sse2(binner, fb, points.data(), begin, end, pc, largest, group);
 }
 
 // The cell updates of views [first, first + count) for all points, one view at a time, in
@@ -855,7 +887,7 @@ void prepare(Grid& g, GridShape shape) {
 
 // Raw view i to its network size. Finite grids skip the identity passes (RA and DA are their
 // horizontal pass, ER and ED their vertical pass); others go through resize_exact with both.
-void resize_view(const RawViews& raw, std::size_t i, HeatmapSet& out, std::vector<double>& scratch) {
+void resize_view(const RawViews& raw, std::size_t i, bool finite, HeatmapSet& out, std::vector<double>& scratch) {
   const View view = kViews[i];
   const GridShape from = raw_shape(view);
   const GridShape to = network_shape(view);
@@ -863,7 +895,7 @@ void resize_view(const RawViews& raw, std::size_t i, HeatmapSet& out, std::vecto
   double* const dst = out.views[i].values.data();
   const AxisTable& h = cached_horizontal(from.cols, to.cols);
   const AxisTable& v = cached_vertical(from.rows, to.rows);
-  if (!raw.finite) {
+  if (!finite) {
     resize_exact(raw.view[i], from.rows, from.cols, dst, to.rows, to.cols, h, v, scratch, false);
   } else if (from.rows == to.rows) {  // RA, DA: the horizontal pass only
     horizontal_rows(raw.view[i], from.rows, h, cached_groups(from.cols, to.cols), dst);
@@ -882,79 +914,82 @@ void resize_view(const RawViews& raw, std::size_t i, HeatmapSet& out, std::vecto
 #ifdef RADAR4D_HEATMAP_AVX2
 // resize_view with everything it calls inlined and compiled for AVX2 (four doubles per vector
 // operation in the vertical pass). IEEE multiply and add in either, never fused: the same bits.
-__attribute__((target("avx2"), flatten)) void resize_view_avx2(const RawViews& raw, std::size_t i, HeatmapSet& out,
-                                                                std::vector<double>& scratch) {
-  resize_view(raw, i, out, scratch);
+__attribute__((target("avx2"), flatten)) void resize_view_avx2(const RawViews& raw, std::size_t i, bool finite,
+                                                                HeatmapSet& out, std::vector<double>& scratch) {
+  resize_view(raw, i, finite, out, scratch);
 }
 #endif
 
 // resize_view with the kernels the CPU runs best.
-void resize_view_best(const RawViews& raw, std::size_t i, HeatmapSet& out, std::vector<double>& scratch) {
+// `finite`: every cell of the view is finite (else the resize takes the full exact path).
+void resize_view_best(const RawViews& raw, std::size_t i, bool finite, HeatmapSet& out, std::vector<double>& scratch) {
 #ifdef RADAR4D_HEATMAP_AVX2
-  if (have_avx2()) return resize_view_avx2(raw, i, out, scratch);
+  if (have_avx2()) return resize_view_avx2(raw, i, finite, out, scratch);
 #endif
-  resize_view(raw, i, out, scratch);
+  resize_view(raw, i, finite, out, scratch);
 }
 
 // All five raw views to the network's sizes.
 void resize_raw(const RawViews& raw, HeatmapSet& out, std::vector<double>& scratch) {
-  for (std::size_t i = 0; i < kViews.size(); ++i) resize_view_best(raw, i, out, scratch);
+  for (std::size_t i = 0; i < kViews.size(); ++i) resize_view_best(raw, i, raw.finite, out, scratch);
 }
 
 // The per-thread storage of project_heatmaps_into (reused from frame to frame).
 struct ProjectionScratch {
   RawViews raw;
-  PointCells cells;
+  std::array<PointCells, 2> cells;            // one per view group (the one-thread path uses the first)
   std::array<std::vector<double>, 2> resize;  // one per view group
 };
 
 // bin_into then resize_raw, one thread.
 void project_one_thread(std::span<const ProjectedPoint> points, const PointStatistics& stats, Realization realization,
                         HeatmapSet& out, ImageSize image, ProjectionScratch& s) {
-  bin_into(points, stats, realization, image, s.raw, s.cells);
+  bin_into(points, stats, realization, image, s.raw, s.cells[0]);
   resize_raw(s.raw, out, s.resize[0]);
 }
 
-// The same on two threads, in two steps of two tasks each (every cell gets the same operations
-// in the same order as on one thread, so the output is the same bits):
-//   1. the cell indices of the first and of the second half of the points (each task also
-//      clears one view group's cells);
-//   2. group A (EA, ER, ED: 81920 output values) and group B (RA, DA: 65536) each update their
-//      cells in point order, divide for the mean, and resize. The groups write disjoint cells
-//      (their trash cells too) and disjoint grids.
+// The same on two threads, as two tasks that share nothing they write: task A bins every point
+// into the cells of EA, ER and ED (81920 output values), task B into those of RA and DA (65536),
+// and each then updates, divides (for the mean) and resizes its views. Every cell gets the same
+// operations in the same order as on one thread, so the output is the same bits. Both tasks
+// compute the bins of every point (a vector pass, under a fifth of a frame on one thread)
+// rather than half of them each: handing the other half's cell indices over from the other core
+// cost more than computing them (measured: README, benchmarks). Each writes its own cells, its
+// own index arrays and its own grids.
 // Run in an isolated region: a thread waiting here takes no unrelated TBB task (which could be
 // another frame's projection using this thread's ProjectionScratch).
 #ifdef RADAR4D_HAVE_TBB
+// One view group of project_two_threads: views [first, first + count).
+void project_view_group(const Binner& binner, int mode, std::span<const ProjectedPoint> points, CellGroup group,
+                        std::size_t first, std::size_t count, RawViews& raw, PointCells& cells, HeatmapSet& out,
+                        std::vector<double>& scratch) {
+  const std::size_t n = points.size();
+  const std::size_t cells_begin = static_cast<std::size_t>(kRawOffsets[first]);
+  const std::size_t cells_end =
+      first + count == kViews.size() ? kCellCount : static_cast<std::size_t>(kRawOffsets[first + count]);
+  clear(raw, mode, cells_begin, cells_end);  // group B's range includes the trash cells, which nobody reads
+  cells.resize(n);
+  double largest = 0;
+  compute_cells(binner, points, 0, n, cells, largest, group);
+  const bool finite = sums_finite(largest, n);
+  update_views(mode, raw, cells, first, count, n);
+  if (mode == 2) divide_by_counts(raw, static_cast<int>(first), static_cast<int>(count));
+  for (std::size_t i = first; i < first + count; ++i) resize_view_best(raw, i, finite, out, scratch);
+}
+
 void project_two_threads(std::span<const ProjectedPoint> points, const PointStatistics& stats,
                          Realization realization, HeatmapSet& out, ImageSize image, ProjectionScratch& s) {
   const Binner binner(stats, realization, image);
   const int mode = update_mode(realization);
-  const std::size_t n = points.size();
-  s.cells.resize(n);
-  const std::size_t half = (n / 2) & ~std::size_t{7};  // keep the first task's vector steps whole
-  const std::size_t group_b = static_cast<std::size_t>(kRawOffsets[3]);
-  double largest_a = 0, largest_b = 0;
   tbb::this_task_arena::isolate([&] {
     tbb::parallel_invoke(
         [&] {
-          clear(s.raw, mode, 0, group_b);
-          compute_cells(binner, points, 0, half, s.cells, largest_a);
+          project_view_group(binner, mode, points, CellGroup::kElevationViews, 0, 3, s.raw, s.cells[0], out,
+                             s.resize[0]);
         },
         [&] {
-          clear(s.raw, mode, group_b, kCellCount);
-          compute_cells(binner, points, half, n, s.cells, largest_b);
-        });
-    s.raw.finite = sums_finite(std::max(largest_a, largest_b), n);
-    tbb::parallel_invoke(
-        [&] {
-          update_views(mode, s.raw, s.cells, 0, 3, n);
-          if (mode == 2) divide_by_counts(s.raw, 0, 3);
-          for (std::size_t i = 0; i < 3; ++i) resize_view_best(s.raw, i, out, s.resize[0]);
-        },
-        [&] {
-          update_views(mode, s.raw, s.cells, 3, 2, n);
-          if (mode == 2) divide_by_counts(s.raw, 3, 2);
-          for (std::size_t i = 3; i < 5; ++i) resize_view_best(s.raw, i, out, s.resize[1]);
+          project_view_group(binner, mode, points, CellGroup::kAzimuthViews, 3, 2, s.raw, s.cells[1], out,
+                             s.resize[1]);
         });
   });
 }

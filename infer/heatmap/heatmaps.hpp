@@ -161,10 +161,11 @@ HeatmapSet project_heatmaps(std::span<const ProjectedPoint> points, const PointS
 void project_heatmaps_into(std::span<const ProjectedPoint> points, const PointStatistics& stats,
                            Realization realization, HeatmapSet& out, ImageSize image = {});
 
-// Threads of project_heatmaps_into: kOne, the calling thread only; kTwo, two TBB tasks at a time
-// (the binning split by points, then the views in two groups, each binned and resized by one
-// task); kAuto, kTwo when the current TBB arena has more than one thread, else kOne. The output
-// is the same bits whichever is used. The five-argument overload above is kAuto.
+// Threads of project_heatmaps_into: kOne, the calling thread only; kTwo, two TBB tasks (the views
+// in two groups, EA/ER/ED and RA/DA, each binned from all the points and resized by one task,
+// so that neither reads what the other wrote); kAuto, kTwo when the current TBB arena has more
+// than one thread, else kOne. The output is the same bits whichever is used. The five-argument
+// overload above is kAuto.
 enum class HeatmapThreads { kAuto, kOne, kTwo };
 void project_heatmaps_into(std::span<const ProjectedPoint> points, const PointStatistics& stats,
                            Realization realization, HeatmapSet& out, ImageSize image, HeatmapThreads threads);
