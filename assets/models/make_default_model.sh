@@ -4,12 +4,12 @@
 # 120 frames each: 158 sequences, 9,350 frames), split by split group (a scene, its clear twin
 # and each sweep's points are one group each), stratified by action and visibility with split
 # seed 119, so the Test groups share no sequence with training; TMVA4D-CNN-5 at width 1/8
-# trained for 5,000 steps in stops of 500; each stop's checkpoint scored on Validation by the
+# trained for 6,000 steps in stops of 500; each stop's checkpoint scored on Validation by the
 # person Dice of the masks it writes, at the person decision threshold that Validation chooses
 # for it, and the best stop shipped; its Test-split metrics broken down by scene tags; and a
 # `radar4d run` of the built-in scene (which is in neither) as a figure. An interrupted run
 # continues where it stopped (generate, train and the stops all resume). On 2 cores, 9–17 min
-# of generating and about 95 min of training and scoring.
+# of generating and about 115 min of training and scoring.
 #
 #   assets/models/make_default_model.sh [BUILD_DIR] [WORK_DIR]
 set -eu
@@ -27,7 +27,7 @@ resume=""
 
 # The stops. train's own best.ckpt keeps the paper's rule (validation mean Dice at argmax); the
 # shipped stop is chosen by what `run`, `infer` and `stress` write, the masks at the threshold.
-steps=5000
+steps=6000
 stops="$work/stops"
 mkdir -p "$stops"
 : >"$stops/scores.txt"
