@@ -383,8 +383,24 @@ template <class F, bool kRcs>
 // them.
 enum class CellGroup { kAll, kElevationViews, kAzimuthViews };
 
+struct ViewRange {
+  std::size_t first = 0;
+  std::size_t count = 0;
+};
+
+// The views of a group, in View order: EA, ER, ED are views 0–2, RA and DA 3–4.
+constexpr ViewRange group_views(CellGroup group) {
+  switch (group) {
+    case CellGroup::kElevationViews: return {0, 3};
+    case CellGroup::kAzimuthViews: return {3, 2};
+    case CellGroup::kAll: break;
+  }
+  return {0, 5};
+}
+
 constexpr bool group_stores(CellGroup group, std::size_t view) {
-  return group == CellGroup::kAll || (group == CellGroup::kElevationViews) == (view < 3);
+  const ViewRange range = group_views(group);
+  return view >= range.first && view < range.first + range.count;
 }
 
 // Points [begin, end) through FloatBinning, W at a time; always inlined, so that it is
@@ -959,10 +975,10 @@ void project_one_thread(std::span<const ProjectedPoint> points, const PointStati
 // Run in an isolated region: a thread waiting here takes no unrelated TBB task (which could be
 // another frame's projection using this thread's ProjectionScratch).
 #ifdef RADAR4D_HAVE_TBB
-// One view group of project_two_threads: views [first, first + count).
+// One view group of project_two_threads.
 void project_view_group(const Binner& binner, int mode, std::span<const ProjectedPoint> points, CellGroup group,
-                        std::size_t first, std::size_t count, RawViews& raw, PointCells& cells, HeatmapSet& out,
-                        std::vector<double>& scratch) {
+                        RawViews& raw, PointCells& cells, HeatmapSet& out, std::vector<double>& scratch) {
+  const auto [first, count] = group_views(group);
   const std::size_t n = points.size();
   const std::size_t cells_begin = static_cast<std::size_t>(kRawOffsets[first]);
   const std::size_t cells_end =
@@ -984,12 +1000,10 @@ void project_two_threads(std::span<const ProjectedPoint> points, const PointStat
   tbb::this_task_arena::isolate([&] {
     tbb::parallel_invoke(
         [&] {
-          project_view_group(binner, mode, points, CellGroup::kElevationViews, 0, 3, s.raw, s.cells[0], out,
-                             s.resize[0]);
+          project_view_group(binner, mode, points, CellGroup::kElevationViews, s.raw, s.cells[0], out, s.resize[0]);
         },
         [&] {
-          project_view_group(binner, mode, points, CellGroup::kAzimuthViews, 3, 2, s.raw, s.cells[1], out,
-                             s.resize[1]);
+          project_view_group(binner, mode, points, CellGroup::kAzimuthViews, s.raw, s.cells[1], out, s.resize[1]);
         });
   });
 }

@@ -68,8 +68,7 @@ TEST_F(RenderCli, GridOfFramesIsDeterministic) {
   ASSERT_EQ(run_radar4d(args + quote(out("grid2.png"))).exit_code, 0);
   EXPECT_EQ(read_bytes(out("grid.png")), read_bytes(out("grid2.png")));
   // llvmpipe on one rasterizer thread draws the same bytes.
-  const CommandResult one = run_command("LP_NUM_THREADS=1 timeout -k 5 120 " + quote(RADAR4D_BINARY) + " " + args +
-                                        quote(out("grid1.png")));
+  const CommandResult one = run_command("LP_NUM_THREADS=1 " + radar4d_command(args + quote(out("grid1.png"))));
   ASSERT_EQ(one.exit_code, 0) << one.err;
   EXPECT_EQ(read_bytes(out("grid.png")), read_bytes(out("grid1.png")));
 }
